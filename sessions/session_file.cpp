@@ -16,6 +16,31 @@ std::string ReadSessionText(const std::string& path) {
   return ReadFileLimited(path, "session file", kMaxSessionFileBytes);
 }
 
+namespace {
+
+// The design in use when the journal's writer died: that of the last recovered record that is an
+// accepted iteration or a user evaluation and was evaluated (failed ones have no constraint values).
+// Returns a clause for the notice ("" when the design stays).
+std::string AdoptLastRecoveredDesign(Session& session, std::size_t recovered) {
+  const std::size_t first = session.history.size() - recovered;
+  for (std::size_t i = session.history.size(); i-- > first;) {
+    const IterationRecord& r = session.history[i];
+    const bool in_use = r.accepted && (r.kind == "iteration" || r.kind == "evaluation");
+    if (!in_use || r.constraints.empty()) continue;
+    if (r.design == session.design) return "";
+    try {
+      ValidateDesign(r.design, session.bounds);
+    } catch (const std::invalid_argument&) {
+      return "; the current design was kept: the last recovered one lies outside the bounds";
+    }
+    session.design = r.design;
+    return fmt::format("; the current design is now that of record {} ({} k = {})", i, r.kind, r.k);
+  }
+  return "";
+}
+
+}  // namespace
+
 LoadedSession LoadSession(const std::string& path) {
   LoadedSession out;
   ParsedSession parsed = ParseSession(ReadSessionText(path), path);
@@ -33,12 +58,14 @@ LoadedSession LoadSession(const std::string& path) {
   out.warnings.insert(out.warnings.end(), journal.warnings.begin(), journal.warnings.end());
   out.replayed_records = ReplayJournal(out.session, journal, &out.warnings);
   if (out.replayed_records > 0) {
+    const std::string design_note = AdoptLastRecoveredDesign(out.session, out.replayed_records);
     out.notices.push_back(fmt::format(
         "Recovered {} record{} from the journal '{}' that {} not yet saved in the "
-        "session (history now {} record{}); the next save stores {} in the session file.",
+        "session (history now {} record{}{}); the next save stores {} in the session file.",
         out.replayed_records, out.replayed_records == 1 ? "" : "s", journal_path,
         out.replayed_records == 1 ? "was" : "were", out.session.history.size(),
-        out.session.history.size() == 1 ? "" : "s", out.replayed_records == 1 ? "it" : "them"));
+        out.session.history.size() == 1 ? "" : "s", design_note,
+        out.replayed_records == 1 ? "it" : "them"));
   }
   return out;
 }

@@ -26,8 +26,11 @@ struct LoadedSession {
 /// readable, at most kMaxSessionFileBytes, checked before reading). Throws FileError.
 std::string ReadSessionText(const std::string& path);
 
-/// Reads and parses `path` (ParseSession) and replays FILE.journal (ReplayJournal). Throws
-/// FileError with one sentence for every bad input; never writes.
+/// Reads and parses `path` (ParseSession) and replays FILE.journal (ReplayJournal). When records
+/// were recovered, the current design becomes that of the last recovered record that was a
+/// successfully evaluated accepted iteration or user evaluation (the design in use when the
+/// process died), if it lies within the bounds; the notice says so. Throws FileError with one
+/// sentence for every bad input; never writes.
 LoadedSession LoadSession(const std::string& path);
 
 /// How SaveSession treats an existing file.

@@ -23,6 +23,9 @@
 #include "core/analysis/reduce.hpp"
 #include "core/hq/metrics.hpp"
 #include "sessions/linear_model_file.hpp"
+#include "core/analysis/linearize.hpp"
+#include "core/analysis/trim.hpp"
+#include "src/case.hpp"
 #include "src/cli_common.hpp"
 
 namespace rotorhq::cli {
@@ -32,6 +35,7 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 struct AnalyzeOptions {
   std::string model_path;
+  std::string session;  ///< without --model: the closed loop of this session (or the built-in case)
   int input = 0;
   int output = 0;
   bool json = false;
@@ -47,8 +51,11 @@ struct AnalyzeOptions {
 
 void AddCommon(CLI::App* sub, AnalyzeOptions& o, bool channel) {
   sub->add_option("--model", o.model_path,
-                  "Linear model JSON file {\"A\",\"B\",\"C\",\"D\"} (row-major; D optional)")
-      ->required();
+                  "Linear model JSON file {\"A\",\"B\",\"C\",\"D\"} (row-major; D optional); "
+                  "without it, the closed loop linearized about hover trim of --session (inputs 0-3: "
+                  "lateral, longitudinal, collective, pedal; outputs: the 34 states in the order of "
+                  "'rotorhq linearize --json', then theta0, theta1c, theta1s, theta_tr)");
+  AddSessionOption(sub, o.session);
   if (channel) {
     sub->add_option("--input", o.input, "Input index (0-based)")->capture_default_str();
     sub->add_option("--output", o.output, "Output index (0-based)")->capture_default_str();
@@ -56,20 +63,38 @@ void AddCommon(CLI::App* sub, AnalyzeOptions& o, bool channel) {
   sub->add_flag("--json", o.json, "Print JSON instead of a table");
 }
 
+// What the messages call the model: the file, or the linearized case.
+std::string Source(const AnalyzeOptions& o) {
+  if (!o.model_path.empty()) return o.model_path;
+  return o.session.empty() ? std::string("the closed loop of the built-in case")
+                           : fmt::format("the closed loop of session {}", o.session);
+}
+
 LinearModel LoadModel(const AnalyzeOptions& o) {
-  return sessions::LoadLinearModelFile(o.model_path);
+  if (!o.model_path.empty()) {
+    if (!o.session.empty()) throw UsageError("give --model or --session, not both.");
+    return sessions::LoadLinearModelFile(Source(o));
+  }
+  const Case c = LoadCaseForCommand(o.session);
+  const ModelParameters params = BuildModelParameters(c.aircraft, c.design);
+  const TrimResult trim = Trim(params);
+  if (!trim.converged()) {
+    throw NumericalError(fmt::format("the hover trim of {} did not converge ({}), so it has no linear model.",
+                                     c.label, trim.Summary()));
+  }
+  return Linearize(params, trim).closed_loop;
 }
 
 void CheckChannel(const LinearModel& m, const AnalyzeOptions& o) {
   if (o.input < 0 || o.input >= m.NumInputs()) {
     throw UsageError(
         fmt::format("--input {} is out of range: '{}' has {} input(s), numbered from 0.", o.input,
-                    o.model_path, m.NumInputs()));
+                    Source(o), m.NumInputs()));
   }
   if (o.output < 0 || o.output >= m.NumOutputs()) {
     throw UsageError(
         fmt::format("--output {} is out of range: '{}' has {} output(s), numbered from 0.",
-                    o.output, o.model_path, m.NumOutputs()));
+                    o.output, Source(o), m.NumOutputs()));
   }
 }
 
@@ -81,7 +106,7 @@ void RequireStable(const LinearModel& m, const AnalyzeOptions& o, const char* me
     throw UsageError(fmt::format(
         "The eigenvalues of A in '{}' could not be computed, so {} cannot be checked for "
         "stability.",
-        o.model_path, metric));
+        Source(o), metric));
   }
   for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
     const std::complex<double> l = es.eigenvalues()(i);
@@ -89,7 +114,7 @@ void RequireStable(const LinearModel& m, const AnalyzeOptions& o, const char* me
       throw UsageError(fmt::format(
           "The model in '{}' is unstable (eigenvalue {:.4g}{:+.4g}j has a positive real "
           "part), and {} needs a stable model.",
-          o.model_path, l.real(), l.imag(), metric));
+          Source(o), l.real(), l.imag(), metric));
     }
   }
 }
@@ -147,7 +172,7 @@ int RunFreqresp(const AnalyzeOptions& o) {
   }
   fmt::print(
       "Frequency response of output {} to input {} of '{}' (phase unwrapped along the list)\n",
-      o.output, o.input, o.model_path);
+      o.output, o.input, Source(o));
   fmt::print("{:>14} {:>16} {:>14}\n", "omega (rad/s)", "magnitude (dB)", "phase (deg)");
   for (std::size_t k = 0; k < omega.size(); ++k) {
     fmt::print("{:>14.6g} {:>16.6g} {:>14.6g}\n", r.omega_rad_s[k], r.magnitude_db[k],
@@ -182,7 +207,7 @@ int RunBandwidth(const AnalyzeOptions& o) {
     return kExitOk;
   }
   fmt::print("Bandwidth of output {} to input {} of '{}' ({} response type, ADS-33 definitions)\n",
-             o.output, o.input, o.model_path, o.type == "acah" ? "attitude-command" : "rate");
+             o.output, o.input, Source(o), o.type == "acah" ? "attitude-command" : "rate");
   fmt::print("  {:<16} {}\n", "omega_180", Show(r.omega_180_rad_s, "rad/s"));
   fmt::print("  {:<16} {}\n", "omega_BW,phase", Show(r.omega_bw_phase_rad_s, "rad/s"));
   fmt::print("  {:<16} {}\n", "omega_BW,gain", Show(r.omega_bw_gain_rad_s, "rad/s"));
@@ -222,7 +247,7 @@ int RunQuickness(const AnalyzeOptions& o) {
   fmt::print(
       "Quickness of output {} (attitude, rad) for an ideal step of {} on input {} of '{}' ({} s, "
       "dt {} s)\n",
-      o.output, o.amplitude, o.input, o.model_path, o.duration, o.dt);
+      o.output, o.amplitude, o.input, Source(o), o.duration, o.dt);
   fmt::print("  {:<14} {:.5g} deg at {:.4g} s\n", "delta_pk", r.delta_pk_rad * kRadToDeg, r.t_pk_s);
   fmt::print("  {:<14} {:.5g} deg at {:.4g} s{}\n", "delta_min", r.delta_min_rad * kRadToDeg,
              r.t_min_s, r.overshoot ? " (first valley)" : " (final value, no overshoot)");
@@ -242,7 +267,7 @@ int RunCondense(const AnalyzeOptions& o) {
     if (k < 0 || k >= m.NumStates()) {
       throw UsageError(
           fmt::format("--keep index {} is out of range: '{}' has {} states, numbered from 0.", k,
-                      o.model_path, m.NumStates()));
+                      Source(o), m.NumStates()));
     }
   }
   const LinearModel r = Condense(m, o.keep);
@@ -258,7 +283,7 @@ int RunCondense(const AnalyzeOptions& o) {
   fmt::print(
       "Condensed model of '{}' keeping states [{}] (Eq. (9): derivatives of the others set to "
       "zero)\n",
-      o.model_path, fmt::join(o.keep, ", "));
+      Source(o), fmt::join(o.keep, ", "));
   PrintMatrix("A", r.A);
   PrintMatrix("B", r.B);
   PrintMatrix("C", r.C);

@@ -53,4 +53,10 @@ Case LoadCaseForCommand(const std::string& session_path) {
   return FromSession(std::move(loaded.session), session_path, session_path, std::move(charts));
 }
 
+void AddSessionOption(CLI::App* cmd, std::string& session_path) {
+  cmd->add_option("--session", session_path,
+                  "session file to work on (created from preset bo105-hover if it does not exist); "
+                  "default: the built-in bo105-hover case");
+}
+
 }  // namespace rotorhq::cli

@@ -3,6 +3,8 @@
 /// The case a command works on: a session file's whole state (aircraft, design, problem and
 /// optimizer settings, history) with its resolved ADS-33 charts, or the built-in default.
 
+#include <CLI/CLI.hpp>
+
 #include <string>
 
 #include "core/design/design.hpp"
@@ -31,5 +33,8 @@ Case DefaultCase();
 /// throws sessions::FileError (one sentence; main reports it with exit code 2) and is left
 /// untouched.
 Case LoadCaseForCommand(const std::string& session_path);
+
+/// Adds `--session FILE` to `cmd` (the same wording on every command).
+void AddSessionOption(CLI::App* cmd, std::string& session_path);
 
 }  // namespace rotorhq::cli

@@ -20,6 +20,11 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A numerical failure the user can act on (trim not converged, ...): one sentence, exit code 3.
+struct NumericalError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 constexpr int kExitOk = 0;
 constexpr int kExitUsage = 2;
 /// A numerical failure the user can act on (trim not converged, integrator failure): reported, exit 3.

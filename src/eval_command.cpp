@@ -162,12 +162,14 @@ void PrintEvaluation(const Case& c, const Problem& p, const Evaluation& ev) {
 void RegisterEvalCommand(CLI::App& app, Runner& selected) {
   auto json = std::make_shared<bool>(false);
   auto po = std::make_shared<ProblemOptions>();
+  auto session = std::make_shared<std::string>();
   auto* cmd = app.add_subcommand("eval", "Evaluate the design: trim, frequencies, every ADS-33 and stability constraint, objective");
   cmd->add_flag("--json", *json, "machine-readable output (keys documented in the README)");
   AddProblemOptions(cmd, *po);
-  cmd->callback([&selected, json, po] {
-    selected = [json, po] {
-      const Case c = DefaultCase();
+  AddSessionOption(cmd, *session);
+  cmd->callback([&selected, json, po, session] {
+    selected = [json, po, session] {
+      const Case c = LoadCaseForCommand(*session);
       const Problem p = MakeProblem(c, *po);
       const Evaluation ev = Evaluate(p, c.design);
       if (*json) {

@@ -74,13 +74,14 @@ struct GradientCommandOptions {
   std::string constraint = "roll quickness";
   double relative_step = 1e-3;
   bool json = false;
+  std::string session;
 };
 
 int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
   const GradientMethod method = ParseMethodOrThrow(o.method);
   const int constraint = ParseConstraintName(o.constraint);
   if (!(o.relative_step > 1e-7 && o.relative_step <= 0.1)) throw UsageError("--step must be in (1e-7, 0.1] (a fraction of |X_i|).");
-  const Case c = DefaultCase();
+  const Case c = LoadCaseForCommand(o.session);
   const Problem p = MakeProblem(c, po);
   const Evaluation base = Evaluate(p, c.design);
   if (!base.ok()) {
@@ -165,6 +166,7 @@ void RegisterGradientCommand(CLI::App& app, Runner& selected) {
   cmd->add_option("--step", o->relative_step, "finite-difference step as a fraction of |X_i|")->capture_default_str();
   cmd->add_flag("--json", o->json, "machine-readable output");
   AddProblemOptions(cmd, *po);
+  AddSessionOption(cmd, o->session);
   cmd->callback([&selected, o, po] { selected = [o, po] { return RunGradient(*o, *po); }; });
 }
 

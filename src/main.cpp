@@ -57,6 +57,9 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     fmt::print(stderr, "rotorhq: {}\n", e.what());
     return kExitUsage;
+  } catch (const NumericalError& e) {
+    fmt::print(stderr, "rotorhq: {}\n", e.what());
+    return kExitNumerical;
   } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "rotorhq: {}\n", e.what());
     return kExitUsage;

@@ -19,6 +19,7 @@ namespace {
 
 struct CommonOptions {
   bool json = false;
+  std::string session;  ///< --session FILE; empty: the built-in default case
 };
 
 // Builds the model and trims it; a trim failure is reported as a numerical status (exit 3).
@@ -40,7 +41,7 @@ int ReportTrimFailure(const TrimResult& trim) {
 }
 
 int RunTrim(const CommonOptions& o) {
-  const Trimmed t = TrimCase(DefaultCase());
+  const Trimmed t = TrimCase(LoadCaseForCommand(o.session));
   const BladeFrequencies bf = CoupledBladeFrequencies(t.params, t.trim);
   if (o.json) {
     Json j = TrimToJson(t.trim);
@@ -85,7 +86,7 @@ int RunTrim(const CommonOptions& o) {
 }
 
 int RunLinearize(const CommonOptions& o) {
-  const Trimmed t = TrimCase(DefaultCase());
+  const Trimmed t = TrimCase(LoadCaseForCommand(o.session));
   if (!t.trim.converged()) return ReportTrimFailure(t.trim);
   const Linearization lin = Linearize(t.params, t.trim);
   if (o.json) {
@@ -124,7 +125,7 @@ void PrintModes(const std::vector<Mode>& modes) {
 }
 
 int RunModes(const CommonOptions& o, bool bare) {
-  const Trimmed t = TrimCase(DefaultCase());
+  const Trimmed t = TrimCase(LoadCaseForCommand(o.session));
   if (!t.trim.converged()) return ReportTrimFailure(t.trim);
   const Linearization lin = Linearize(t.params, t.trim);
   const auto cl = ComputeModes(lin.closed_loop, t.params.omega_rad_s);
@@ -174,7 +175,7 @@ int RunSimulate(const CommonOptions& o, const SimulateOptions& s) {
   if (!(s.duration_s > 0.0 && s.duration_s <= 120.0)) throw UsageError("--duration must be in (0, 120] s.");
   if (!(s.ramp_s >= 0.0 && s.ramp_s < s.duration_s)) throw UsageError("--ramp must be in [0, duration) s.");
   if (!(s.rate_hz >= 1.0 && s.rate_hz <= 2000.0)) throw UsageError("--rate must be between 1 and 2000 Hz.");
-  const Trimmed t = TrimCase(DefaultCase());
+  const Trimmed t = TrimCase(LoadCaseForCommand(o.session));
   if (!t.trim.converged()) return ReportTrimFailure(t.trim);
   const Linearization lin = Linearize(t.params, t.trim);
   SimulationOptions so;
@@ -281,16 +282,19 @@ void RegisterModelCommands(CLI::App& app, Runner& selected) {
 
   auto* trim = app.add_subcommand("trim", "Trim the default case in hover and report controls, attitudes, rotor and loads");
   trim->add_flag("--json", common->json, "machine-readable output");
+  AddSessionOption(trim, common->session);
   trim->callback([&selected, common] { selected = [common] { return RunTrim(*common); }; });
 
   auto* lin = app.add_subcommand("linearize", "Linearize about hover trim (34-state closed loop, 28-state bare airframe)");
   lin->add_flag("--json", common->json, "print A, B, C, D with names and units as JSON");
+  AddSessionOption(lin, common->session);
   lin->callback([&selected, common] { selected = [common] { return RunLinearize(*common); }; });
 
   auto bare = std::make_shared<bool>(false);
   auto* modes = app.add_subcommand("modes", "Eigenvalues of the linearized model with mode identification");
   modes->add_flag("--json", common->json, "machine-readable output");
   modes->add_flag("--bare", *bare, "also list the bare-airframe modes");
+  AddSessionOption(modes, common->session);
   modes->callback([&selected, common, bare] { selected = [common, bare] { return RunModes(*common, *bare); }; });
 
   auto so = std::make_shared<SimulateOptions>();
@@ -303,6 +307,7 @@ void RegisterModelCommands(CLI::App& app, Runner& selected) {
   sim->add_option("--csv", so->csv, "write the time history (angles in deg) to this CSV file");
   sim->add_flag("--force", so->force, "replace an existing CSV file");
   sim->add_flag("--json", common->json, "machine-readable summary");
+  AddSessionOption(sim, common->session);
   sim->callback([&selected, common, so] { selected = [common, so] { return RunSimulate(*common, *so); }; });
 }
 

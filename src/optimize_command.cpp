@@ -6,9 +6,14 @@
 #include <atomic>
 #include <csignal>
 #include <memory>
+#include <optional>
+#include <thread>
 #include <sstream>
 
 #include "core/optimize/optimizer.hpp"
+#include "sessions/journal.hpp"
+#include "sessions/session_file.hpp"
+#include "sessions/stop_signal.hpp"
 #include "src/case.hpp"
 #include "src/cli_common.hpp"
 #include "src/problem_options.hpp"
@@ -71,58 +76,139 @@ Json OptimizationToJson(const Optimizer& opt) {
 
 namespace {
 
-std::atomic<bool> g_interrupted{false};
-extern "C" void OnInterrupt(int) { g_interrupted.store(true); }
+// Ctrl-C stops the run like SIGHUP/SIGTERM (sessions/stop_signal.hpp): after the current evaluation, with
+// every completed iteration in the journal and the session saved.
+extern "C" void OnInterrupt(int) { sessions::RequestStop(SIGINT); }
 
+// Flags left out keep the session's optimizer settings (the defaults for a new session).
 struct OptimizeOptions {
-  std::string gradients = "tf3";
-  std::string algorithm = "slsqp";
-  int max_iterations = 40;
-  double move_limit = 0.4;
+  std::optional<std::string> gradients;
+  std::optional<std::string> algorithm;
+  std::optional<int> max_iterations;
+  std::optional<double> move_limit;
   bool no_move_limits = false;
-  std::string freeze;
+  std::optional<std::string> freeze;
   bool json = false;
   bool quiet = false;
+  bool no_save = false;
+  std::string session;
+};
+
+// The session's optimizer settings with the command-line flags applied.
+OptimizerSettings SettingsFor(const sessions::Session& session, const OptimizeOptions& o) {
+  OptimizerSettings s = session.optimizer;
+  if (o.gradients) s.roll_quickness_gradient = s.pitch_quickness_gradient = ParseMethodOrThrow(*o.gradients);
+  if (o.algorithm) {
+    const auto alg = ParseAlgorithm(*o.algorithm);
+    if (!alg) throw UsageError(fmt::format("unknown algorithm '{}'; use slsqp, ccsa or cobyla.", *o.algorithm));
+    s.algorithm = *alg;
+  }
+  if (o.max_iterations) {
+    if (*o.max_iterations < 0 || *o.max_iterations > 10000) throw UsageError("--max-iter must be between 0 and 10000.");
+    s.max_iterations = *o.max_iterations;
+  }
+  if (o.move_limit) {
+    if (!(*o.move_limit > 0.0 && *o.move_limit <= 10.0)) throw UsageError("--move-limit must be in (0, 10] (a fraction of each variable).");
+    if (o.no_move_limits) throw UsageError("give --move-limit or --no-move-limits, not both.");
+    s.move_limit_fraction = *o.move_limit;
+    s.use_move_limits = true;
+  }
+  if (o.no_move_limits) s.use_move_limits = false;
+  if (o.freeze) {
+    s.frozen = {};
+    std::stringstream ss(*o.freeze);
+    for (std::string name; std::getline(ss, name, ',');) {
+      if (name.empty()) continue;
+      const auto i = FindDesignVariable(name);
+      if (!i) throw UsageError(fmt::format("--freeze: unknown design variable '{}'.", name));
+      s.frozen[static_cast<std::size_t>(*i)] = true;
+    }
+  }
+  return s;
+}
+
+// The session's history as this run adds to it: every record (accepted, rejected) goes to the journal
+// (fsync'ed) as soon as the optimizer makes it, numbered on from the session's last iteration.
+class SessionRecorder {
+ public:
+  SessionRecorder(const Case& c, bool enabled) : path_(enabled ? c.session_path : std::string()), session_(c.session) {
+    for (const auto& h : session_.history) {
+      if (h.accepted && h.kind == "iteration") k_offset_ = std::max(k_offset_, h.k);
+    }
+    if (!path_.empty()) journal_ = sessions::Journal(path_);
+  }
+  bool active() const { return !path_.empty(); }
+  /// Journals `record`; a failure is kept (error()) and the run is then stopped by the caller.
+  void Add(IterationRecord record) {
+    if (!active() || !error_.empty()) return;
+    record.k += k_offset_;
+    try {
+      sessions::AppendToHistory(session_, journal_, std::move(record));
+    } catch (const std::exception& e) {
+      error_ = e.what();
+    }
+  }
+  const std::string& error() const { return error_; }
+  std::size_t added() const { return session_.history.size() - initial_; }
+  /// Saves the session with the final design and the history (atomic, FILE.bak kept, the journal
+  /// folded in); its optimizer settings stay as they were (the command-line flags are for this run).
+  /// Returns a one-line report, or empty with error() set.
+  std::string Save(const Design& final_design) {
+    journal_.Close();
+    session_.design = final_design;
+    try {
+      const sessions::SaveResult r = sessions::SaveSession(session_, path_);
+      std::string line = fmt::format("saved session {} ({} new history records, {} in all)", path_, added(),
+                                     session_.history.size());
+      if (!r.journal_problem.empty()) line += fmt::format("; warning: {}", r.journal_problem);
+      return line;
+    } catch (const std::exception& e) {
+      error_ = fmt::format("{} (every record is still in {})", e.what(), journal_.path());
+      return {};
+    }
+  }
+
+ private:
+  std::string path_;
+  sessions::Session session_;
+  std::size_t initial_ = session_.history.size();
+  int k_offset_ = 0;
+  sessions::Journal journal_;
+  std::string error_;
 };
 
 int RunOptimize(const OptimizeOptions& o, const ProblemOptions& po) {
-  OptimizerSettings s;
-  s.roll_quickness_gradient = s.pitch_quickness_gradient = ParseMethodOrThrow(o.gradients);
-  const auto alg = ParseAlgorithm(o.algorithm);
-  if (!alg) throw UsageError(fmt::format("unknown algorithm '{}'; use slsqp, ccsa or cobyla.", o.algorithm));
-  s.algorithm = *alg;
-  if (o.max_iterations < 0 || o.max_iterations > 10000) throw UsageError("--max-iter must be between 0 and 10000.");
-  s.max_iterations = o.max_iterations;
-  if (!(o.move_limit > 0.0 && o.move_limit <= 10.0)) throw UsageError("--move-limit must be in (0, 10] (a fraction of each variable).");
-  s.move_limit_fraction = o.move_limit;
-  s.use_move_limits = !o.no_move_limits;
-  std::stringstream ss(o.freeze);
-  for (std::string name; std::getline(ss, name, ',');) {
-    if (name.empty()) continue;
-    const auto i = FindDesignVariable(name);
-    if (!i) throw UsageError(fmt::format("--freeze: unknown design variable '{}'.", name));
-    s.frozen[static_cast<std::size_t>(*i)] = true;
-  }
-  const Case c = DefaultCase();
+  const Case c = LoadCaseForCommand(o.session);
+  const OptimizerSettings s = SettingsFor(c.session, o);
   Problem p = MakeProblem(c, po);
-  g_interrupted = false;
+  sessions::ClearStopRequest();
+  sessions::InstallStopSignalHandlers();
   std::signal(SIGINT, OnInterrupt);
-  std::signal(SIGTERM, OnInterrupt);
   const bool tty = !o.quiet && isatty(STDERR_FILENO);
-  Optimizer opt(std::move(p), c.design, s);
+  Optimizer opt(std::move(p), c.design, s, c.session.bounds);
+  SessionRecorder recorder(c, !o.no_save);
+  recorder.Add(opt.history().front());
+  opt.SetRecordCallback([&](const IterationRecord& r) {
+    recorder.Add(r);
+    if (!recorder.error().empty()) opt.RequestCancel();
+  });
   if (!o.json && !o.quiet) {
     fmt::print("Optimizing {} with {} subproblems and {} quickness gradients (move limit {}), at most {} iterations\n",
                c.label, ToString(s.algorithm), ToString(s.roll_quickness_gradient),
                s.use_move_limits ? fmt::format("{:.0f} %", 100 * s.move_limit_fraction) : "off", s.max_iterations);
+    if (recorder.active()) {
+      fmt::print("  every iteration is journalled to {} as it is made\n", sessions::JournalPath(c.session_path));
+    }
     fmt::print("  start: {} {:.4f}{}\n", opt.current().feasible ? "control effort" : "sum of violations",
                opt.current().objective(), opt.current().feasible ? " deg^2 s, feasible" : ", infeasible");
+    std::fflush(stdout);
   }
-  // A signal sets a flag (async-signal-safe); this watcher turns it into a cancellation of the step in
-  // progress, so SIGINT/SIGTERM end the run cleanly after the current evaluation.
+  // The signal handlers only set a flag (async-signal-safe); this watcher turns it into a cancellation
+  // of the step in progress, so the run ends cleanly after the current evaluation.
   std::atomic<bool> finished{false};
   std::thread watcher([&] {
     while (!finished.load()) {
-      if (g_interrupted.load()) {
+      if (sessions::StopRequested()) {
         opt.RequestCancel();
         break;
       }
@@ -148,17 +234,28 @@ int RunOptimize(const OptimizeOptions& o, const ProblemOptions& po) {
   watcher.join();
   if (tty && (o.json || o.quiet)) fmt::print(stderr, "\r\033[K");
   std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  std::string saved;
+  const bool saved_attempted = recorder.active() && recorder.error().empty();
+  if (saved_attempted) saved = recorder.Save(opt.current().design);
   if (o.json) {
     Json j = OptimizationToJson(opt);
     j["case"] = c.label;
+    if (!saved.empty()) j["session"] = {{"path", c.session_path}, {"records_added", recorder.added()}};
     fmt::print("{}\n", j.dump(2));
   } else if (!o.quiet) {
     fmt::print("\n{}\n  {}\n", opt.summary().OneLine(), opt.summary().message);
     fmt::print("  final design:");
     for (int i = 0; i < kNumDesignVariables; ++i) fmt::print(" {} {:.5g}", DesignTable()[static_cast<std::size_t>(i)].name, opt.current().design[i]);
     fmt::print("\n");
+    if (!saved.empty()) fmt::print("  {}\n", saved);
   }
+  if (!recorder.error().empty()) {
+    fmt::print(stderr, "rotorhq: {}\n", saved_attempted && saved.empty()
+                                              ? "the session could not be saved: " + recorder.error()
+                                              : "the run was stopped because an iteration could not be journalled: " + recorder.error());
+    return kExitUsage;
+  }
+  if (sessions::StopRequested()) return 128 + sessions::StopSignal();
   const auto st = opt.summary().status;
   if (st == OptimizerStatus::kEvaluationFailed || st == OptimizerStatus::kGradientFailed) return kExitNumerical;
   if (st == OptimizerStatus::kCancelled) return 130;
@@ -171,12 +268,14 @@ void RegisterOptimizeCommand(CLI::App& app, Runner& selected) {
   auto o = std::make_shared<OptimizeOptions>();
   auto po = std::make_shared<ProblemOptions>();
   auto* cmd = app.add_subcommand("optimize", "Optimize the design: minimise violations while infeasible, then the control effort");
-  cmd->add_option("--gradients", o->gradients, "quickness gradient method: full, full-central, tf3, tf21, tf31, ss4, ss10, ss14")->capture_default_str();
-  cmd->add_option("--algorithm", o->algorithm, "NLopt algorithm for the approximate subproblems: slsqp, ccsa, cobyla")->capture_default_str();
-  cmd->add_option("--max-iter", o->max_iterations, "maximum number of accepted iterations")->capture_default_str();
-  cmd->add_option("--move-limit", o->move_limit, "move limit per iteration, fraction of each variable")->capture_default_str();
+  cmd->add_option("--gradients", o->gradients, "quickness gradient method: full, full-central, tf3, tf21, tf31, ss4, ss10, ss14 (default: the session's; tf3)");
+  cmd->add_option("--algorithm", o->algorithm, "NLopt algorithm for the approximate subproblems: slsqp, ccsa, cobyla (default: the session's; slsqp)");
+  cmd->add_option("--max-iter", o->max_iterations, "maximum number of accepted iterations (default: the session's; 40)");
+  cmd->add_option("--move-limit", o->move_limit, "move limit per iteration, fraction of each variable (default: the session's; 0.4)");
   cmd->add_flag("--no-move-limits", o->no_move_limits, "no move limits (only the side constraints)");
-  cmd->add_option("--freeze", o->freeze, "comma-separated design variables to hold, e.g. k_beta,k_zeta");
+  cmd->add_option("--freeze", o->freeze, "comma-separated design variables to hold, e.g. k_beta,k_zeta (replaces the session's frozen set; '' frees all)");
+  AddSessionOption(cmd, o->session);
+  cmd->add_flag("--no-save", o->no_save, "with --session: do not journal the iterations or save the session");
   cmd->add_flag("--json", o->json, "print the iteration record as JSON");
   cmd->add_flag("--quiet", o->quiet, "no progress output");
   AddProblemOptions(cmd, *po);

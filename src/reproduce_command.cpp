@@ -71,6 +71,7 @@ struct ReproduceOptions {
   bool force = false;
   bool quick = false;
   int threads = 2;
+  std::string session;  ///< the case to start from (default: the built-in bo105-hover)
 };
 
 // The paper's Table 1 (CPU s per gradient component, relative cost with full = 100).
@@ -2146,7 +2147,7 @@ int RunReproduce(const ReproduceOptions& o, const ProblemOptions& po) {
     }
   }
   MakeOutputFolder(o.out);
-  const Case c = DefaultCase();
+  const Case c = LoadCaseForCommand(o.session);
   Context ctx(o, c, MakeProblem(c, po));
   const auto t0 = std::chrono::steady_clock::now();
   Json timings = Json::object();
@@ -2215,6 +2216,7 @@ void RegisterReproduceCommand(CLI::App& app, Runner& selected) {
                   "worker threads for independent evaluations and optimization runs")
       ->capture_default_str();
   AddProblemOptions(cmd, *po);
+  AddSessionOption(cmd, o->session);
   cmd->callback([&selected, o, po] { selected = [o, po] { return RunReproduce(*o, *po); }; });
 }
 

@@ -126,11 +126,11 @@ int RunShow(const SessionOptions& o) {
   RequirePath(o);
   const sessions::LoadedSession loaded = sessions::LoadSession(o.path);
   PrintWarnings(loaded);
+  for (const std::string& n : loaded.notices) fmt::print(stderr, "rotorhq: {}\n", n);
   if (o.json) {
     fmt::print("{}", sessions::SerializeSession(loaded.session));
     return kExitOk;
   }
-  for (const std::string& n : loaded.notices) fmt::print(stderr, "rotorhq: {}\n", n);
   PrintSummary(o.path, loaded);
   return kExitOk;
 }

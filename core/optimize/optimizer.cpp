@@ -144,12 +144,15 @@ IterationRecord Optimizer::MakeRecord(const Evaluation& ev, const std::string& k
   r.kind = kind;
   r.accepted = accepted;
   r.design = ev.design;
-  r.objective = ev.ok() ? ev.objective() : std::nan("");
-  r.control_effort = ev.control_effort;
+  // A record is always finite (it goes to the journal and the session file): a design that could not
+  // be evaluated has objective and effort 0, no constraint values, feasible false, and the reason in
+  // `note`.
+  r.objective = ev.ok() ? ev.objective() : 0.0;
+  r.control_effort = ev.ok() ? ev.control_effort : 0.0;
   r.feasible = ev.ok() && ev.feasible;
   r.phase = ev.feasible ? "effort" : "feasibility";
   double mv = 0;
-  for (const auto& c : ev.constraints) {
+  for (const auto& c : ev.ok() ? ev.constraints : std::vector<ConstraintValue>{}) {
     r.constraints.push_back(c.value);
     mv = std::max(mv, c.value);
   }

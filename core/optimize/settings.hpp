@@ -75,7 +75,9 @@ struct IterationRecord {
   int function_evaluations = 0;            ///< full evaluations (trim + linearization + both manoeuvres) so far
   int gradient_evaluations = 0;            ///< gradients computed so far
   double wall_time_s = 0;                  ///< since the start of the run
-  std::string note;                        ///< e.g. "move limit halved"
+  /// e.g. "move limit halved". A design that could not be evaluated is recorded with objective and
+  /// effort 0, no constraint values, feasible false, and the reason here.
+  std::string note;
 };
 
 }  // namespace rotorhq

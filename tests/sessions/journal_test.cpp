@@ -53,6 +53,7 @@ TEST_F(JournalTest, RecordsNotYetSavedAreReplayedOnLoad) {
   ASSERT_EQ(s.history.size(), 3u);
   EXPECT_EQ(CountLines(testing::ReadFile(journal_)), 3u);
   const LoadedSession back = LoadSession(path_);
+  s.design = back.session.design;  // the recovered design (RecoveryResumesFromTheLastDesignInUse)
   EXPECT_EQ(back.replayed_records, 3u);
   ASSERT_EQ(back.session.history.size(), 3u);
   for (int i = 0; i < 3; ++i)
@@ -65,6 +66,55 @@ TEST_F(JournalTest, RecordsNotYetSavedAreReplayedOnLoad) {
       << back.notices[0];
   EXPECT_TRUE(back.warnings.empty());
   EXPECT_EQ(Snapshot(path_), file_before);  // loading writes nothing
+}
+
+// After a crash the session resumes from the design that was in use: the last recovered record that
+// is an accepted, evaluated iteration or evaluation (not a rejected candidate, not a failed one).
+TEST_F(JournalTest, RecoveryResumesFromTheLastDesignInUse) {
+  Session s = LoadSession(path_).session;
+  const Design start = s.design;
+  auto record = [](const Design& d, const char* kind, bool accepted, bool evaluated) {
+    IterationRecord r;
+    r.kind = kind;
+    r.accepted = accepted;
+    r.design = d;
+    if (evaluated) r.constraints = {-0.25, -0.5};
+    return r;
+  };
+  Design accepted = start, rejected = start, failed = start;
+  accepted[4] = 6.0;  // a1, rad/s
+  rejected[4] = 5.0;
+  failed[4] = 4.0;
+  {
+    Journal j(path_);
+    AppendToHistory(s, j, record(start, "iteration", true, true));
+    AppendToHistory(s, j, record(accepted, "iteration", true, true));
+    AppendToHistory(s, j, record(rejected, "rejected", false, true));
+    AppendToHistory(s, j, record(failed, "iteration", true, false));
+  }
+  const LoadedSession back = LoadSession(path_);
+  EXPECT_EQ(back.replayed_records, 4u);
+  EXPECT_EQ(back.session.design, accepted);
+  ASSERT_EQ(back.notices.size(), 1u);
+  EXPECT_NE(back.notices[0].find("the current design is now that of record 1 (iteration k = 0)"),
+            std::string::npos)
+      << back.notices[0];
+
+  // A recovered design outside today's bounds is not adopted, and the notice says so.
+  Session narrowed = MakePreset("bo105-hover");
+  narrowed.bounds.upper[4] = 7.5;
+  const std::string other = dir_ / "narrowed.json";
+  SaveSession(narrowed, other);
+  {
+    Journal j(other);
+    Design outside = start;
+    outside[4] = 7.6;
+    AppendToHistory(narrowed, j, record(outside, "evaluation", true, true));
+  }
+  const LoadedSession kept = LoadSession(other);
+  EXPECT_EQ(kept.session.design, start);
+  ASSERT_EQ(kept.notices.size(), 1u);
+  EXPECT_NE(kept.notices[0].find("the current design was kept"), std::string::npos) << kept.notices[0];
 }
 
 TEST_F(JournalTest, SavingFoldsTheJournalIn) {
@@ -107,6 +157,7 @@ TEST_F(JournalTest, ALastLineCutShortIsIgnoredWithAWarning) {
   testing::WriteFile(journal_, text);
   const auto journal_before = Snapshot(journal_);
   const LoadedSession back = LoadSession(path_);
+  s.design = back.session.design;  // the recovered design (RecoveryResumesFromTheLastDesignInUse)
   EXPECT_EQ(back.replayed_records, 2u);
   EXPECT_TRUE(back.session == s);
   ASSERT_EQ(back.warnings.size(), 1u);
