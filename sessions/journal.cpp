@@ -33,21 +33,6 @@ class ExclusiveLock {
   int fd_;
 };
 
-bool WriteAll(int fd, std::string_view text) {
-  const char* p = text.data();
-  std::size_t left = text.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
 std::string ReadAll(int fd, std::uintmax_t max_bytes, const std::string& path) {
   std::string data;
   char buf[65536];

@@ -41,21 +41,6 @@ class Fd {
   int fd_;
 };
 
-bool WriteAll(int fd, std::string_view text) {
-  const char* p = text.data();
-  std::size_t left = text.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
 std::string NoPermissionText(int err, const std::string& dir) {
   if (err == EACCES || err == EPERM)
     return fmt::format("no permission to create a file in the folder '{}'", dir);
@@ -146,6 +131,21 @@ std::optional<std::string> ReadFileIfExists(const std::string& path, std::string
   data.resize(used);
   if (data.size() > max_bytes) throw too_big(data.size());
   return data;
+}
+
+bool WriteAll(int fd, std::string_view text) {
+  const char* p = text.data();
+  std::size_t left = text.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  return true;
 }
 
 std::string ReadFileLimited(const std::string& path, std::string_view what,

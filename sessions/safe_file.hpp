@@ -48,6 +48,10 @@ AtomicWriteResult WriteFileAtomically(const std::string& path, std::string_view 
                                       std::string_view what,
                                       const AtomicWriteOptions& options = {});
 
+/// Writes all of `text` to the open descriptor `fd`, retrying short writes and EINTR. False on any
+/// other error (errno says which).
+bool WriteAll(int fd, std::string_view text);
+
 /// fsync of the folder `dir`, so that a rename or a new file in it survives a power cut. Best
 /// effort: a file system that cannot sync folders is not an error.
 void SyncDirectory(const std::string& dir);

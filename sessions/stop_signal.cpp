@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 
@@ -17,19 +18,23 @@ std::atomic<int> g_stop_signal{0};
 
 extern "C" void OnStopSignal(int signal) { g_stop_signal.store(signal, std::memory_order_relaxed); }
 
-}  // namespace
-
-void InstallStopSignalHandlers() {
+void Install(std::initializer_list<int> signals) {
   struct sigaction action {};
   action.sa_handler = &OnStopSignal;
   sigemptyset(&action.sa_mask);
   action.sa_flags = SA_RESETHAND;  // no SA_RESTART: blocking calls return with EINTR
-  for (int signal : {SIGHUP, SIGTERM}) {
+  for (int signal : signals) {
     if (::sigaction(signal, &action, nullptr) != 0) {
       throw std::runtime_error(std::string("sigaction failed: ") + std::strerror(errno));
     }
   }
 }
+
+}  // namespace
+
+void InstallStopSignalHandlers() { Install({SIGHUP, SIGTERM}); }
+
+void InstallInterruptHandler() { Install({SIGINT}); }
 
 bool StopRequested() noexcept { return g_stop_signal.load(std::memory_order_relaxed) != 0; }
 

@@ -34,7 +34,11 @@ namespace rotorhq::sessions {
 /// fails.
 void InstallStopSignalHandlers();
 
-/// True once SIGHUP or SIGTERM arrived (or RequestStop was called). Async-signal-safe, thread-safe.
+/// The same for SIGINT (Ctrl-C), for commands that are not full-screen: a first Ctrl-C stops cleanly,
+/// a second one terminates. (The workbench reads Ctrl-C as a key instead.)
+void InstallInterruptHandler();
+
+/// True once SIGHUP or SIGTERM (or, after InstallInterruptHandler, SIGINT) arrived, or RequestStop was called. Async-signal-safe, thread-safe.
 bool StopRequested() noexcept;
 
 /// The signal that requested the stop, or 0.

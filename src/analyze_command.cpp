@@ -27,11 +27,11 @@
 #include "core/analysis/trim.hpp"
 #include "src/case.hpp"
 #include "src/cli_common.hpp"
+#include "src/report.hpp"
 
 namespace rotorhq::cli {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 struct AnalyzeOptions {
   std::string model_path;
@@ -76,7 +76,7 @@ LinearModel LoadModel(const AnalyzeOptions& o) {
     return sessions::LoadLinearModelFile(Source(o));
   }
   const Case c = LoadCaseForCommand(o.session);
-  const ModelParameters params = BuildModelParameters(c.aircraft, c.design);
+  const ModelParameters params = BuildModelParameters(c.aircraft(), c.design());
   const TrimResult trim = Trim(params);
   if (!trim.converged()) {
     throw NumericalError(fmt::format("the hover trim of {} did not converge ({}), so it has no linear model.",
@@ -125,16 +125,6 @@ nlohmann::ordered_json Optional(const std::optional<double>& v) {
 
 std::string Show(const std::optional<double>& v, const char* unit, int precision = 5) {
   return v ? fmt::format("{:.{}g} {}", *v, precision, unit) : std::string("undefined");
-}
-
-nlohmann::ordered_json MatrixJson(const Eigen::MatrixXd& m) {
-  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    nlohmann::ordered_json row = nlohmann::ordered_json::array();
-    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
-    rows.push_back(row);
-  }
-  return rows;
 }
 
 void PrintMatrix(const char* name, const Eigen::MatrixXd& m) {
@@ -234,9 +224,9 @@ int RunQuickness(const AnalyzeOptions& o) {
       hq::LinearStepQuickness(m, o.input, o.output, o.amplitude, o.duration, o.dt);
   if (o.json) {
     nlohmann::ordered_json j;
-    j["delta_pk_deg"] = r.delta_pk_rad * kRadToDeg;
-    j["delta_min_deg"] = r.delta_min_rad * kRadToDeg;
-    j["rate_pk_deg_s"] = r.rate_pk_rad_s * kRadToDeg;
+    j["delta_pk_deg"] = r.delta_pk_rad * kDeg;
+    j["delta_min_deg"] = r.delta_min_rad * kDeg;
+    j["rate_pk_deg_s"] = r.rate_pk_rad_s * kDeg;
     j["quickness"] = Optional(r.quickness_per_s);
     j["direction"] = r.direction;
     j["overshoot"] = r.overshoot;
@@ -248,10 +238,10 @@ int RunQuickness(const AnalyzeOptions& o) {
       "Quickness of output {} (attitude, rad) for an ideal step of {} on input {} of '{}' ({} s, "
       "dt {} s)\n",
       o.output, o.amplitude, o.input, Source(o), o.duration, o.dt);
-  fmt::print("  {:<14} {:.5g} deg at {:.4g} s\n", "delta_pk", r.delta_pk_rad * kRadToDeg, r.t_pk_s);
-  fmt::print("  {:<14} {:.5g} deg at {:.4g} s{}\n", "delta_min", r.delta_min_rad * kRadToDeg,
+  fmt::print("  {:<14} {:.5g} deg at {:.4g} s\n", "delta_pk", r.delta_pk_rad * kDeg, r.t_pk_s);
+  fmt::print("  {:<14} {:.5g} deg at {:.4g} s{}\n", "delta_min", r.delta_min_rad * kDeg,
              r.t_min_s, r.overshoot ? " (first valley)" : " (final value, no overshoot)");
-  fmt::print("  {:<14} {:.5g} deg/s at {:.4g} s\n", "rate_pk", r.rate_pk_rad_s * kRadToDeg,
+  fmt::print("  {:<14} {:.5g} deg/s at {:.4g} s\n", "rate_pk", r.rate_pk_rad_s * kDeg,
              r.t_rate_pk_s);
   fmt::print("  {:<14} {}\n", "quickness", Show(r.quickness_per_s, "1/s"));
   if (r.direction < 0)
@@ -273,10 +263,10 @@ int RunCondense(const AnalyzeOptions& o) {
   const LinearModel r = Condense(m, o.keep);
   if (o.json) {
     nlohmann::ordered_json j;
-    j["A"] = MatrixJson(r.A);
-    j["B"] = MatrixJson(r.B);
-    j["C"] = MatrixJson(r.C);
-    j["D"] = MatrixJson(r.D);
+    j["A"] = ToJson(r.A);
+    j["B"] = ToJson(r.B);
+    j["C"] = ToJson(r.C);
+    j["D"] = ToJson(r.D);
     fmt::print("{}\n", j.dump(2));
     return kExitOk;
   }

@@ -17,8 +17,6 @@ Case FromSession(sessions::Session session, std::string label, std::string path,
   Case c;
   c.label = std::move(label);
   c.session_path = std::move(path);
-  c.aircraft = session.aircraft;
-  c.design = session.design;
   c.session = std::move(session);
   c.charts = std::move(charts);
   return c;

@@ -20,8 +20,9 @@ struct Case {
   std::string session_path;   ///< the session file; empty for the built-in default
   sessions::Session session;  ///< everything the session holds (history replayed from its journal)
   hq::ChartSet charts;  ///< the built-in spec with the session's custom spec file merged over it
-  Aircraft aircraft;    ///< = session.aircraft (kept for the commands that need only the model)
-  Design design;        ///< = session.design
+
+  const Aircraft& aircraft() const { return session.aircraft; }
+  const Design& design() const { return session.design; }
 };
 
 /// The built-in default case (preset bo105-hover, README "Default design"; built-in charts).

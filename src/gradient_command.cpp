@@ -83,7 +83,7 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
   if (!(o.relative_step > 1e-7 && o.relative_step <= 0.1)) throw UsageError("--step must be in (1e-7, 0.1] (a fraction of |X_i|).");
   const Case c = LoadCaseForCommand(o.session);
   const Problem p = MakeProblem(c, po);
-  const Evaluation base = Evaluate(p, c.design);
+  const Evaluation base = Evaluate(p, c.design());
   if (!base.ok()) {
     fmt::print(stderr, "rotorhq: the baseline evaluation failed: {}\n", base.message);
     return kExitNumerical;
@@ -123,7 +123,7 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
   }
   const QuicknessGradient g = QuicknessConstraintGradient(set, constraint, method);
   if (o.json) {
-    Json j = QuicknessGradientToJson(g, c.design);
+    Json j = QuicknessGradientToJson(g, c.design());
     j["case"] = c.label;
     fmt::print("{}\n", j.dump(2));
     return g.ok ? kExitOk : kExitNumerical;
@@ -145,7 +145,7 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
   for (const auto& k : g.components) {
     const auto& v = DesignTable()[static_cast<std::size_t>(k.variable)];
     fmt::print("  {:<8} {:>+13.5e} {:>+12.5f} {:>+13.5e} {:>+13.5e} {:>10.3f} {:>10.3f}  {}\n", v.name, k.value,
-               k.value * c.design[k.variable], k.dx * kDeg, k.dy, k.method_seconds * 1e3,
+               k.value * c.design()[k.variable], k.dx * kDeg, k.dy, k.method_seconds * 1e3,
                k.seconds_including_linearization() * 1e3, k.ok ? (k.fit ? fmt::format("fit eps {:.2e}", k.fit->epsilon) : "") : k.note);
     total += k.method_seconds;
     total_lin += k.seconds_including_linearization();

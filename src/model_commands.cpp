@@ -30,7 +30,7 @@ struct Trimmed {
 };
 
 Trimmed TrimCase(const Case& c) {
-  Trimmed t{c, BuildModelParameters(c.aircraft, c.design), {}};
+  Trimmed t{c, BuildModelParameters(c.aircraft(), c.design()), {}};
   t.trim = Trim(t.params);
   return t;
 }
@@ -53,8 +53,8 @@ int RunTrim(const CommonOptions& o) {
   if (!t.trim.converged()) return ReportTrimFailure(t.trim);
   const auto& x = t.trim.state;
   const auto& c = t.trim.controls;
-  const double sigma = t.c.aircraft.rotor.solidity;
-  fmt::print("Hover trim, {} ({})\n", t.c.aircraft.name, t.c.label);
+  const double sigma = t.c.aircraft().rotor.solidity;
+  fmt::print("Hover trim, {} ({})\n", t.c.aircraft().name, t.c.label);
   fmt::print("status: {}\n\n", t.trim.Summary());
   fmt::print("Controls                                deg\n");
   fmt::print("  collective theta0 (at 0.75 R)  {:10.3f}\n", c.theta0 * kDeg);
@@ -101,7 +101,7 @@ int RunLinearize(const CommonOptions& o) {
   const auto& A = lin.bare_airframe.A;
   const auto& B = lin.bare_airframe.B;
   fmt::print("Linearization about hover trim ({}), azimuth-averaged over {} rotor positions\n", t.c.label,
-             t.c.aircraft.azimuth_samples);
+             t.c.aircraft().azimuth_samples);
   fmt::print("  closed loop:   A {}x{}, B {}x{} (pilot: lateral, longitudinal, collective, pedal)\n",
              lin.closed_loop.A.rows(), lin.closed_loop.A.cols(), lin.closed_loop.B.rows(), lin.closed_loop.B.cols());
   fmt::print("  bare airframe: A {}x{}, B {}x{} (theta0, theta1c, theta1s, theta_tr)\n\n", A.rows(), A.cols(),

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <csignal>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -75,10 +74,6 @@ Json OptimizationToJson(const Optimizer& opt) {
 }
 
 namespace {
-
-// Ctrl-C stops the run like SIGHUP/SIGTERM (sessions/stop_signal.hpp): after the current evaluation, with
-// every completed iteration in the journal and the session saved.
-extern "C" void OnInterrupt(int) { sessions::RequestStop(SIGINT); }
 
 // Flags left out keep the session's optimizer settings (the defaults for a new session).
 struct OptimizeOptions {
@@ -182,10 +177,12 @@ int RunOptimize(const OptimizeOptions& o, const ProblemOptions& po) {
   const OptimizerSettings s = SettingsFor(c.session, o);
   Problem p = MakeProblem(c, po);
   sessions::ClearStopRequest();
+  // SIGHUP, SIGTERM and Ctrl-C stop the run after the current evaluation, with every completed
+  // iteration in the journal and the session saved (sessions/stop_signal.hpp).
   sessions::InstallStopSignalHandlers();
-  std::signal(SIGINT, OnInterrupt);
+  sessions::InstallInterruptHandler();
   const bool tty = !o.quiet && isatty(STDERR_FILENO);
-  Optimizer opt(std::move(p), c.design, s, c.session.bounds);
+  Optimizer opt(std::move(p), c.design(), s, c.session.bounds);
   SessionRecorder recorder(c, !o.no_save);
   recorder.Add(opt.history().front());
   opt.SetRecordCallback([&](const IterationRecord& r) {
@@ -233,7 +230,6 @@ int RunOptimize(const OptimizeOptions& o, const ProblemOptions& po) {
   finished = true;
   watcher.join();
   if (tty && (o.json || o.quiet)) fmt::print(stderr, "\r\033[K");
-  std::signal(SIGINT, SIG_DFL);
   std::string saved;
   const bool saved_attempted = recorder.active() && recorder.error().empty();
   if (saved_attempted) saved = recorder.Save(opt.current().design);

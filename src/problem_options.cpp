@@ -15,7 +15,7 @@ void AddProblemOptions(CLI::App* cmd, ProblemOptions& o) {
 
 Problem MakeProblem(const Case& c, const ProblemOptions& o) {
   Problem p;
-  p.aircraft = c.aircraft;
+  p.aircraft = c.aircraft();
   p.settings = c.session.problem;
   p.charts = c.charts;  // the built-in spec with the session's custom spec file merged over it
   if (!o.spec_file.empty()) p.charts.Merge(sessions::LoadSpecFile(o.spec_file));

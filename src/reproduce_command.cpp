@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -39,8 +40,7 @@
 
 namespace rotorhq::cli {
 
-Json DesignToJson(const Design& d);           // optimize_command.cpp
-Json RecordToJson(const IterationRecord& r);  // optimize_command.cpp
+Json DesignToJson(const Design& d);  // optimize_command.cpp
 
 namespace {
 
@@ -114,11 +114,6 @@ constexpr std::array<PaperTable2Row, 10> kPaperTable2 = {{
 
 // ---------------------------------------------------------------------------------------------------
 // Small helpers: numbers, CSV, statistics
-
-/// A numerical failure of the whole reproduction (e.g. the default design does not trim): exit 3.
-struct NumericalFailure : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 std::string Num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : ""; }
 std::string Num(const std::optional<double>& v) { return v ? Num(*v) : ""; }
@@ -252,10 +247,10 @@ class Context {
   const Evaluation& Baseline() {
     if (!baseline_) {
       const double t0 = ThreadCpuSeconds();
-      baseline_ = Evaluate(problem, the_case.design);
+      baseline_ = Evaluate(problem, the_case.design());
       baseline_cpu_s_ = ThreadCpuSeconds() - t0;
       if (!baseline_->ok())
-        throw NumericalFailure("the default design cannot be evaluated: " + baseline_->message +
+        throw NumericalError("the default design cannot be evaluated: " + baseline_->message +
                                ".");
     }
     return *baseline_;
@@ -290,11 +285,8 @@ class Context {
 
   /// Runs every method of `methods` to its end, `options.threads` at a time.
   void FinishRuns(const std::vector<GradientMethod>& methods) {
-    std::atomic<int> finished{0};
-    ParallelFor(static_cast<int>(methods.size()), options.threads, [&](int i) {
-      Run(methods[static_cast<std::size_t>(i)], -1);
-      ++finished;
-    });
+    ParallelFor(static_cast<int>(methods.size()), options.threads,
+                [&](int i) { Run(methods[static_cast<std::size_t>(i)], -1); });
   }
 
   bool HasRun(GradientMethod m) const {
@@ -315,7 +307,7 @@ class Context {
     const auto w0 = std::chrono::steady_clock::now();
     const double c0 = ThreadCpuSeconds();
     if (!r.optimizer) {
-      r.optimizer = std::make_unique<Optimizer>(problem, the_case.design, SettingsFor(r.method));
+      r.optimizer = std::make_unique<Optimizer>(problem, the_case.design(), SettingsFor(r.method));
     }
     Optimizer& opt = *r.optimizer;
     while (!opt.done() && (iterations < 0 || r.AcceptedIterations() < iterations)) {
@@ -1528,7 +1520,7 @@ void Taylor(Context& ctx) {
   std::vector<Design> designs;
   std::string designs_note;
   if (ctx.options.quick) {
-    designs.push_back(ctx.the_case.design);
+    designs.push_back(ctx.the_case.design());
     designs_note = "the default design only (--quick)";
   } else {
     OptimizationRun& run = ctx.Run(GradientMethod::kFull, 3);
@@ -2097,17 +2089,9 @@ void MakeOutputFolder(const std::string& dir) {
       throw UsageError(fmt::format("--out {} exists and is not a folder.", dir));
     return;
   }
-  // Create each missing parent in turn (mkdir -p).
-  std::string path;
-  for (std::size_t i = 0; i <= dir.size(); ++i) {
-    if (i == dir.size() || (dir[i] == '/' && i > 0)) {
-      path = dir.substr(0, i);
-      if (stat(path.c_str(), &st) != 0 && ::mkdir(path.c_str(), 0755) != 0 && errno != EEXIST) {
-        throw UsageError(
-            fmt::format("cannot create the output folder {}: {}.", dir, std::strerror(errno)));
-      }
-    }
-  }
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw UsageError(fmt::format("cannot create the output folder {}: {}.", dir, ec.message()));
 }
 
 int RunReproduce(const ReproduceOptions& o, const ProblemOptions& po) {
@@ -2169,10 +2153,9 @@ int RunReproduce(const ReproduceOptions& o, const ProblemOptions& po) {
       timings[std::string(n)] = sec;
       ctx.Print("  ({}: {:.1f} s)\n", n, sec);
     }
-  } catch (const NumericalFailure& e) {
-    ctx.ClearProgress();
-    fmt::print(stderr, "rotorhq: {}\n", e.what());
-    return kExitNumerical;
+  } catch (const NumericalError&) {
+    ctx.ClearProgress();  // then main reports it (exit 3)
+    throw;
   }
   ctx.ClearProgress();
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -9,11 +9,11 @@
 #include "sessions/journal.hpp"
 #include "sessions/session_file.hpp"
 #include "src/cli_common.hpp"
+#include "src/report.hpp"
 
 namespace rotorhq::cli {
 namespace {
 
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 struct SessionOptions {
   std::string path;
@@ -82,7 +82,7 @@ void PrintSummary(const std::string& path, const sessions::LoadedSession& loaded
   fmt::print(
       "Manoeuvres: roll {:g} deg, pitch {:g} deg, ramp {:g} s, duration {:g} s, {:g} Hz, rtol "
       "{:g}\n",
-      m.roll_amplitude_rad * kDegPerRad, m.pitch_amplitude_rad * kDegPerRad, m.ramp_s, m.duration_s,
+      m.roll_amplitude_rad * kDeg, m.pitch_amplitude_rad * kDeg, m.ramp_s, m.duration_s,
       m.sample_rate_hz, m.relative_tolerance);
   fmt::print("Objective: control effort, rate time constant {:g} s\n",
              s.problem.objective.rate_time_constant_s);

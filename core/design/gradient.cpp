@@ -76,10 +76,7 @@ const PerturbedDesign::Nonlinear& PerturbationSet::NonlinearRun(PerturbedDesign&
     r.message = "perturbed trim failed: " + p.trim.message;
   } else {
     const ManeuverSettings& ms = problem_.settings.maneuvers;
-    SimulationOptions so;
-    so.duration_s = ms.duration_s;
-    so.sample_rate_hz = ms.sample_rate_hz;
-    so.relative_tolerance = ms.relative_tolerance;
+    const SimulationOptions so = ManeuverSimulationOptions(ms);
     const ModelParameters m = BuildModelParameters(problem_.aircraft, p.design);
     // The baseline closed-loop A is a fine Newton matrix for the perturbed design.
     const SimulationResult sim =
@@ -89,11 +86,7 @@ const PerturbedDesign::Nonlinear& PerturbationSet::NonlinearRun(PerturbedDesign&
     } else {
       const int att = input == kLateral ? kPhi : kTheta, rate = input == kLateral ? kP : kQ;
       const hq::QuicknessResult q = hq::ComputeQuickness(sim.time_s, sim.StateColumn(att), sim.StateColumn(rate), p.trim.state[att]);
-      Eigen::MatrixXd swash = sim.outputs.leftCols(3);
-      swash.col(0).array() -= p.trim.controls.theta0;
-      swash.col(1).array() -= p.trim.controls.theta1c;
-      swash.col(2).array() -= p.trim.controls.theta1s;
-      r.effort = ControlEffort(sim.time_s, swash, problem_.settings.objective);
+      r.effort = ManeuverControlEffort(sim, p.trim, problem_.settings.objective);
       if (q.quickness_per_s) {
         r.ok = true;
         r.point = {q.delta_min_rad, *q.quickness_per_s};

@@ -84,6 +84,22 @@ StepInput ManeuverInput(const ManeuverSettings& s, int axis) {
   return StepInput{axis, axis == kLateral ? s.roll_amplitude_rad : s.pitch_amplitude_rad, 0.0, s.ramp_s};
 }
 
+SimulationOptions ManeuverSimulationOptions(const ManeuverSettings& s) {
+  SimulationOptions so;
+  so.duration_s = s.duration_s;
+  so.sample_rate_hz = s.sample_rate_hz;
+  so.relative_tolerance = s.relative_tolerance;
+  return so;
+}
+
+double ManeuverControlEffort(const SimulationResult& sim, const TrimResult& trim, const ObjectiveSettings& s) {
+  Eigen::MatrixXd swash = sim.outputs.leftCols(3);
+  swash.col(0).array() -= trim.controls.theta0;
+  swash.col(1).array() -= trim.controls.theta1c;
+  swash.col(2).array() -= trim.controls.theta1s;
+  return ControlEffort(sim.time_s, swash, s);
+}
+
 double ControlEffort(const std::vector<double>& t, const Eigen::MatrixXd& u, const ObjectiveSettings& s) {
   const Eigen::Index n = u.rows();
   if (n < 2 || static_cast<Eigen::Index>(t.size()) != n) return 0.0;
@@ -255,10 +271,7 @@ Evaluation Evaluate(const Problem& problem, const Design& design, const Evaluate
   if (cancelled()) return finish();
 
   // Moderate amplitude: the two nonlinear manoeuvres.
-  SimulationOptions so;
-  so.duration_s = s.maneuvers.duration_s;
-  so.sample_rate_hz = s.maneuvers.sample_rate_hz;
-  so.relative_tolerance = s.maneuvers.relative_tolerance;
+  SimulationOptions so = ManeuverSimulationOptions(s.maneuvers);
   so.progress = [&](double) { return !options.keep_going || options.keep_going(); };
   struct Leg {
     int axis, attitude, rate;
@@ -282,11 +295,7 @@ Evaluation Evaluate(const Problem& problem, const Design& design, const Evaluate
     }
     leg.out->quickness = hq::ComputeQuickness(r.time_s, r.StateColumn(leg.attitude), r.StateColumn(leg.rate),
                                               ev.trim.state[leg.attitude]);
-    Eigen::MatrixXd swash = r.outputs.leftCols(3);
-    swash.col(0).array() -= ev.trim.controls.theta0;
-    swash.col(1).array() -= ev.trim.controls.theta1c;
-    swash.col(2).array() -= ev.trim.controls.theta1s;
-    leg.out->control_effort = ControlEffort(r.time_s, swash, s.objective);
+    leg.out->control_effort = ManeuverControlEffort(r, ev.trim, s.objective);
     const auto& q = leg.out->quickness;
     if (q.quickness_per_s) {
       *leg.chart_out = PlaceOnChart(*leg.chart, {q.delta_min_rad, *q.quickness_per_s});

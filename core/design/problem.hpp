@@ -168,6 +168,13 @@ std::vector<ConstraintValue> StabilityConstraints(const std::vector<Mode>& modes
 /// The pilot input of manoeuvre `axis` (kLateral for roll, kLongitudinal for pitch).
 StepInput ManeuverInput(const ManeuverSettings& s, int axis);
 
+/// CVODE options of the manoeuvres: their duration, sample rate and relative tolerance.
+SimulationOptions ManeuverSimulationOptions(const ManeuverSettings& s);
+
+/// The control effort of a simulated manoeuvre: its swashplate history (theta0, theta1c, theta1s)
+/// as perturbations from `trim`, through ControlEffort.
+double ManeuverControlEffort(const SimulationResult& sim, const TrimResult& trim, const ObjectiveSettings& s);
+
 std::string_view ToString(EvaluationStatus status);
 
 }  // namespace rotorhq

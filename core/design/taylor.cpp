@@ -108,6 +108,23 @@ std::optional<LinearExpansion> ExpandInIntermediateVariable(double g0, double dg
   return LinearExpansion{g0, l0, dg_dx / dl_dx};
 }
 
+
+namespace {
+
+// L_p and L_input of `model` condensed onto `keep` (which starts with u..psi): the roll-rate row of
+// the condensed A and B.
+SixDofRollDerivatives RollDerivativesOfCondensed(const LinearModel& model,
+                                                 const std::vector<int>& keep, int input) {
+  const LinearModel r = Condense(model, keep);
+  const int p = kP - kU;
+  SixDofRollDerivatives d;
+  d.roll_damping_per_s = r.A(p, p);
+  d.roll_control_per_s2 = r.B(p, input);
+  return d;
+}
+
+}  // namespace
+
 SixDofRollDerivatives SixDofRollDerivativesOf(const LinearModel& bare) {
   if (bare.NumStates() != kNumAirframeStates || bare.NumInputs() != 4) {
     throw std::invalid_argument(fmt::format(
@@ -122,17 +139,7 @@ SixDofRollDerivatives SixDofRollDerivativesOf(const LinearModel& bare) {
   // kept.
   std::vector<int> keep;
   for (int i = kU; i <= kPsi; ++i) keep.push_back(i);
-  LinearModel m;
-  m.A = bare.A;
-  m.B = bare.B;
-  m.C = Eigen::MatrixXd::Identity(bare.NumStates(), bare.NumStates());
-  m.D = Eigen::MatrixXd::Zero(bare.NumStates(), bare.NumInputs());
-  const LinearModel six = Condense(m, keep);
-  const int p = kP - kU;
-  SixDofRollDerivatives d;
-  d.roll_damping_per_s = six.A(p, p);
-  d.roll_control_per_s2 = six.B(p, theta1c);
-  return d;
+  return RollDerivativesOfCondensed(bare, keep, theta1c);
 }
 
 SixDofRollDerivatives ClosedLoopRollDerivativesOf(const LinearModel& cl) {
@@ -143,17 +150,7 @@ SixDofRollDerivatives ClosedLoopRollDerivativesOf(const LinearModel& cl) {
   std::vector<int> keep;
   for (int i = kU; i <= kPsi; ++i) keep.push_back(i);
   for (int i = kPhiCmd; i <= kRCmd; ++i) keep.push_back(i);
-  LinearModel m;
-  m.A = cl.A;
-  m.B = cl.B;
-  m.C = Eigen::MatrixXd::Identity(cl.NumStates(), cl.NumStates());
-  m.D = Eigen::MatrixXd::Zero(cl.NumStates(), cl.NumInputs());
-  const LinearModel r = Condense(m, keep);
-  const int p = kP - kU;
-  SixDofRollDerivatives d;
-  d.roll_damping_per_s = r.A(p, p);
-  d.roll_control_per_s2 = r.B(p, kLateral);
-  return d;
+  return RollDerivativesOfCondensed(cl, keep, kLateral);
 }
 
 std::optional<double> IntermediateVariables::Get(ExpansionKind kind) const {

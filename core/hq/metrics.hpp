@@ -90,13 +90,13 @@ BandwidthResult ComputeBandwidth(const FrequencyResponse& sampled, ResponseType 
 /// positive for either direction of the attitude change; `direction` says which it was.
 struct QuicknessResult {
   double delta_pk_rad = 0.0;  ///< peak attitude change from the initial value (rad, >= 0)
-  double delta_min_rad =
-      0.0;  ///< attitude change at the first valley after the peak, or the final change
+  /// attitude change at the first valley after the peak, or delta_pk when none follows (no overshoot)
+  double delta_min_rad = 0.0;
   double rate_pk_rad_s = 0.0;  ///< peak rate in the direction of the change (rad/s)
   std::optional<double>
       quickness_per_s;       ///< rate_pk / delta_pk (1/s); undefined without attitude change
   double t_pk_s = 0.0;       ///< time of the attitude peak (s)
-  double t_min_s = 0.0;      ///< time of the valley, or of the last sample (s)
+  double t_min_s = 0.0;      ///< time of the valley, or t_pk_s when there is none (s)
   double t_rate_pk_s = 0.0;  ///< time of the rate peak (s)
   bool overshoot = false;    ///< a valley after the peak was found
   int direction = 1;         ///< +1 for a positive attitude change, -1 for a negative one

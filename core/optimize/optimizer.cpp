@@ -167,8 +167,8 @@ IterationRecord Optimizer::MakeRecord(const Evaluation& ev, const std::string& k
   return r;
 }
 
-void Optimizer::Emit(const IterationRecord& r) {
-  if (&r != &history_.back()) history_.push_back(r);
+void Optimizer::Emit(IterationRecord r) {
+  history_.push_back(std::move(r));
   if (on_record_) on_record_(history_.back());
 }
 
@@ -332,7 +332,9 @@ std::optional<IterationRecord> Optimizer::Step() {
     double step = 0;
     for (int i : free_) step = std::max(step, std::abs((*candidate)[i] - current_->design[i]) / scale_[static_cast<std::size_t>(i)]);
     if (step < settings_.tolerance) {
-      Finish(OptimizerStatus::kConverged, fmt::format("the approximate subproblem's step is below {:g}", settings_.tolerance));
+      // Feasible: an optimum of the approximate problem; infeasible: no way to reduce the violations.
+      Finish(current_->feasible ? OptimizerStatus::kConverged : OptimizerStatus::kStalled,
+             fmt::format("the approximate subproblem's step is below {:g}", settings_.tolerance));
       return std::nullopt;
     }
     EvaluateOptions eo;
@@ -358,8 +360,7 @@ std::optional<IterationRecord> Optimizer::Step() {
     if (!accept) {
       ++summary_.rejected;
       IterationRecord rej = MakeRecord(*next, "rejected", false, fmt::format("{}; move limit {:.3g} -> {:.3g}", note, move_limit_, 0.5 * move_limit_));
-      history_.push_back(rej);
-      if (on_record_) on_record_(history_.back());
+      Emit(std::move(rej));
       move_limit_ *= 0.5;
       if (move_limit_ < 1e-3 * mu_max) {
         if (cur.feasible) {
@@ -407,8 +408,7 @@ std::optional<IterationRecord> Optimizer::Step() {
     }
     move_limit_ = std::min(mu_max, move_limit_ * 1.5);
     IterationRecord rec = MakeRecord(*current_, "iteration", true, phase_change ? "feasible: switching to the control-effort objective" : "");
-    history_.push_back(rec);
-    if (on_record_) on_record_(history_.back());
+    Emit(rec);
     summary_.iterations = accepted_;
     summary_.final_objective = current_->objective();
     summary_.final_control_effort = current_->control_effort;

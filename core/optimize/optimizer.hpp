@@ -100,7 +100,8 @@ class Optimizer {
   bool KeepGoing() const { return !cancel_.load(); }
   bool ComputeGradient();
   IterationRecord MakeRecord(const Evaluation& ev, const std::string& kind, bool accepted, const std::string& note) const;
-  void Emit(const IterationRecord& r);
+  /// Appends `r` to the history and passes it to the record callback.
+  void Emit(IterationRecord r);
   void Finish(OptimizerStatus status, std::string message);
   // Solves the approximate subproblem; returns the candidate design or nullopt with `why`.
   std::optional<Design> SolveSubproblem(double move_limit, std::string* why) const;

@@ -128,11 +128,20 @@ TEST(RealEvaluation, AsciiMonochromeFrameIsAsciiAndStillMarksStates) {
   for (char c : text) ASSERT_LT(static_cast<unsigned char>(c), 0x80);
   for (int y = 0; y < b.height(); ++y)
     for (int x = 0; x < b.width(); ++x) ASSERT_EQ(b.at(x, y).style.fg, Color::kDefault);
-  // Violated constraints carry 'X', satisfied ones '+', without colour.
-  bool violated = false;
-  for (const auto& c : r.ev->constraints) violated |= !c.feasible;
-  EXPECT_EQ(Contains(text, "X pitch bandwidth") || Contains(text, "X roll"), violated);
-  EXPECT_TRUE(Contains(text, "+ roll quickness") || Contains(text, "X roll quickness"));
+  // Every constraint row shown carries the symbol of its state, without colour: 'X' violated, '!'
+  // active (within kActiveBand of the boundary), '+' satisfied.
+  int checked = 0;
+  for (std::size_t i = 0; i < r.ev->constraints.size(); ++i) {
+    const auto& c = r.ev->constraints[i];
+    const std::string name(ConstraintNames()[i]);
+    bool shown = false;
+    for (const char* g : {"X ", "! ", "+ "}) shown |= Contains(text, g + name);
+    if (!shown) continue;  // folded into the "N more" line
+    const char* want = !c.feasible ? "X " : (c.value > -kActiveBand ? "! " : "+ ");
+    EXPECT_TRUE(Contains(text, want + name)) << want << name;
+    ++checked;
+  }
+  EXPECT_GE(checked, 4);
 }
 
 TEST(RealEvaluation, RenderingIsFast) {
@@ -193,11 +202,11 @@ TEST(LowOrderOverlay, AModelThatCannotBeFormedIsANoteNotCurves) {
   const LowOrderPoint lp = LowOrderChartPoint(
       testing::DefaultEvaluation()->linearization.closed_loop, GradientMethod::kSs14,
       LegOf(kRollQuickness), p, GradientOptions{}, std::nullopt);
-  // Whatever the gradient code finds for ss14 at this design, the overlay agrees with it.
-  EXPECT_EQ(ov->roll.t_s.empty(), !lp.ok);
-  if (!lp.ok) {
-    EXPECT_NE(ov->roll.note.find("unstable"), std::string::npos) << ov->roll.note;
-  }
+  // ss14 is unstable at the default design (GradientAtDefault.UnstableCondensedModelIsAReportedFailure):
+  // the overlay draws no curves and says why.
+  ASSERT_FALSE(lp.ok);
+  EXPECT_TRUE(ov->roll.t_s.empty());
+  EXPECT_NE(ov->roll.note.find("unstable"), std::string::npos) << ov->roll.note;
 }
 
 TEST(LowOrderOverlay, FullMethodsShowTheLinearization) {

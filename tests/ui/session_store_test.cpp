@@ -127,5 +127,27 @@ TEST(SessionFileStore, HistoryRecordsGoToTheJournalAndComeBack) {
   EXPECT_EQ(fresh->Load(path).history.size(), 3u);
 }
 
+// "Save as" onto a path where an earlier session left a journal: its records belong to that session
+// and must not be replayed into this one; the save says it moved the journal aside.
+TEST(SessionFileStore, SaveAsMovesAnEarlierSessionsJournalAside) {
+  const std::string path = Dir() + "/old.json";
+  {
+    auto other = MakeSessionFileStore();
+    WorkbenchDocument old = NewDocument();
+    other->Save(path, old);
+    old.history.push_back(Record(1, old.design, 9.0));
+    old.history.push_back(Record(2, old.design, 8.0));
+    other->JournalRecords(path, old);  // a crash now: two records only in the journal
+  }
+  auto store = MakeSessionFileStore();
+  const WorkbenchDocument mine = NewDocument();
+  const std::string notice = store->Save(path, mine);
+  EXPECT_NE(notice.find("journal"), std::string::npos) << notice;
+  EXPECT_TRUE(std::filesystem::exists(sessions::JournalPath(path) + ".bak"));
+  EXPECT_TRUE(store->Load(path).history.empty());
+  // Saving again (a path this store has written) is a plain save with nothing to report.
+  EXPECT_EQ(store->Save(path, mine), "");
+}
+
 }  // namespace
 }  // namespace rotorhq::ui

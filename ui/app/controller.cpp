@@ -716,10 +716,11 @@ void Controller::ApplyViewJson(const nlohmann::json& ui, Size screen) {
 
 void Controller::Save(const std::string& path, bool then_quit) {
   try {
-    services_.store->Save(path, wb_->DocumentForSave(wb_->UiState(ViewJson())));
+    const std::string notice =
+        services_.store->Save(path, wb_->DocumentForSave(wb_->UiState(ViewJson())));
     wb_->set_path(path);
     wb_->MarkSaved();
-    Info(fmt::format("saved {}", path));
+    Info(notice.empty() ? fmt::format("saved {}", path) : fmt::format("saved {}; {}", path, notice));
     if (then_quit) quit_ = true;
   } catch (const std::exception& e) {
     Error(e.what());

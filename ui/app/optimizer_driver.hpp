@@ -2,8 +2,8 @@
 /// \file
 /// What the workbench needs from an optimizer: a stepping optimization on its own thread that can
 /// be advanced one iteration, run, paused after any iteration, and stopped, and that reports each
-/// iteration as an IterationRecord. The lead's optimizer (core/optimize) is wired in by
-/// implementing this interface (see MakeUnavailableOptimizer for the placeholder used until then).
+/// iteration as an IterationRecord. CoreOptimizerDriver (core_optimizer_driver.hpp) implements it
+/// with core/optimize's Optimizer; MakeUnavailableOptimizer is a stand-in for tests and benchmarks.
 ///
 /// Threading contract: every method is called on the UI thread and must return at once (no
 /// optimization work inside them). The driver runs the optimization on its own worker thread,
@@ -77,8 +77,8 @@ class OptimizerDriver {
   virtual void SetWakeup(std::function<void()> wakeup) = 0;
 };
 
-/// The placeholder until the optimizer's stepping API lands: available() is false and `reason` is
-/// shown when the user presses n, r or x. It never reports an iteration.
+/// A driver without an optimizer: available() is false and `reason` is shown when the user presses
+/// n, r or x. It never reports an iteration.
 std::unique_ptr<OptimizerDriver> MakeUnavailableOptimizer(std::string reason);
 
 }  // namespace rotorhq::ui

@@ -80,11 +80,17 @@ class SessionFileStore final : public SessionStore {
     return d;
   }
 
-  void Save(const std::string& path, const WorkbenchDocument& doc) const override {
+  std::string Save(const std::string& path, const WorkbenchDocument& doc) const override {
     std::lock_guard<std::mutex> lock(mutex_);
-    const sessions::SaveResult r = sessions::SaveSession(ToSession(doc), path);
+    std::string notice;
+    if (persisted_.count(path) == 0) {
+      for (const std::string& n : sessions::CreateSessionFile(ToSession(doc), path, /*overwrite=*/true))
+        notice += (notice.empty() ? "" : " ") + n;
+    } else {
+      notice = sessions::SaveSession(ToSession(doc), path).journal_problem;
+    }
     persisted_[path] = doc.history.size();
-    if (!r.journal_problem.empty()) throw std::runtime_error(r.journal_problem);
+    return notice;
   }
 
   std::string SaveJournal(const std::string& path, const WorkbenchDocument& doc) const override {
@@ -97,7 +103,7 @@ class SessionFileStore final : public SessionStore {
         std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
         target = fmt::format("rotorhq-unsaved-{}-{}.json", stamp, ::getpid());
       }
-      sessions::SaveSession(ToSession(doc), target, sessions::SaveOptions{false});
+      (void)sessions::CreateSessionFile(ToSession(doc), target, /*overwrite=*/false);
       return target;
     }
     JournalRecords(path, doc);

@@ -51,7 +51,7 @@ class Workbench {
 
   /// Unsaved changes since the document was opened or last saved.
   bool modified() const { return modified_; }
-  /// The document as saved now: records the ui state in it and clears `modified`.
+  /// The document as saved now, with the ui state recorded in it (MarkSaved() clears `modified`).
   WorkbenchDocument DocumentForSave(const nlohmann::json& ui_state) const;
   void MarkSaved() { modified_ = false; }
 

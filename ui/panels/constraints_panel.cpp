@@ -12,19 +12,6 @@
 
 namespace rotorhq::ui {
 
-const char* ToString(ConstraintState s) {
-  switch (s) {
-    case ConstraintState::kViolated:
-      return "violated";
-    case ConstraintState::kActive:
-      return "active";
-    case ConstraintState::kSatisfied:
-      return "satisfied";
-    default:
-      return "unknown";
-  }
-}
-
 void DrawConstraintsPanel(const Snapshot& s, CellView view, Frame frame) {
   const bool uni = s.display.unicode;
   const Theme& th = ThemeFor(s.display.color);

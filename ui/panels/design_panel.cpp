@@ -76,7 +76,6 @@ void DrawDesignPanel(const Snapshot& s, CellView view, Frame frame) {
   w_gauge += more_gauge;
   rest -= more_gauge;
   const bool show_desc = rest >= 14;
-  const bool show_freq = true;
 
   int y = 0;
   const bool has_header = v.height() >= static_cast<int>(s.design.size()) + 1;
@@ -94,7 +93,7 @@ void DrawDesignPanel(const Snapshot& s, CellView view, Frame frame) {
     head("upper", w_bound, false);
     head("Δstart", w_change, true);
     if (show_step) head("step", 8, true);
-    if (show_freq) head(long_freq ? "coupled freq" : "coupled", w_freq, false);
+    head(long_freq ? "coupled freq" : "coupled", w_freq, false);
     if (show_desc) head("description", std::max(0, W - x), false);
     ++y;
   }
@@ -123,14 +122,12 @@ void DrawDesignPanel(const Snapshot& s, CellView view, Frame frame) {
       cell(Disp("±", uni) +
                (r.step >= 1 && r.step < 1e6 ? FormatFixed(r.step, 0) : FormatShort(r.step)),
            8, true, th.dim);
-    if (show_freq) {
-      std::string f;
-      if (r.coupled_frequency_per_rev) {
-        f = FormatFixed(*r.coupled_frequency_per_rev, 3) + "/rev";
-        if (long_freq) f = r.frequency_label + " " + f;
-      }
-      cell(f, w_freq, false, th.label);
+    std::string f;
+    if (r.coupled_frequency_per_rev) {
+      f = FormatFixed(*r.coupled_frequency_per_rev, 3) + "/rev";
+      if (long_freq) f = r.frequency_label + " " + f;
     }
+    cell(f, w_freq, false, th.label);
     if (show_desc) {
       cell(Disp(fmt::format("{}{}", r.frozen ? "[frozen] " : "", r.description), uni),
            std::max(0, W - x), false, th.dim);

@@ -16,7 +16,6 @@ namespace {
 void PlotSeries(BrailleCanvas& c, const PlotMapping& m, const Series& s, Color color, int layer,
                 int dash) {
   const std::size_t n = std::min(s.t_s.size(), s.y.size());
-  // Consecutive samples closer than a dot are merged: the line between them is the same dots.
   for (std::size_t i = 1; i < n; ++i) {
     c.Line(m.Px(s.t_s[i - 1]), m.Py(s.y[i - 1]), m.Px(s.t_s[i]), m.Py(s.y[i]), color, layer, dash);
   }

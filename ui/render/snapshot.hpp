@@ -186,7 +186,4 @@ struct Snapshot {
   int tick = 0;  ///< animation phase of the busy indicator
 };
 
-/// "violated", "active", "satisfied", "unknown".
-const char* ToString(ConstraintState s);
-
 }  // namespace rotorhq::ui

@@ -133,14 +133,16 @@ TEST_F(GradientAtDefault, OneSidedFullAgreesWithCentralDifferences) {
   const QuicknessGradient f = Get(GradientMethod::kFull), c = Get(GradientMethod::kFullCentral);
   ASSERT_TRUE(f.ok && c.ok) << f.message << c.message;
   ASSERT_EQ(f.components.size(), 9u);
+  // Scaled by each variable's value (X dg/dX) so that components of different units compare.
+  const Design& x = B().ev.design;
   double big = 0;
-  for (const auto& k : c.components) big = std::max(big, std::abs(k.value));
+  for (const auto& k : c.components) big = std::max(big, std::abs(k.value * x[k.variable]));
   for (std::size_t i = 0; i < 9; ++i) {
     const auto& a = f.components[i];
     const auto& b = c.components[i];
     EXPECT_EQ(a.variable, b.variable);
-    // Scaled by each variable's value so components of different units compare.
-    EXPECT_NEAR(a.value, b.value, 0.25 * std::abs(b.value) + 0.02 * big) << DesignTable()[static_cast<std::size_t>(a.variable)].name;
+    const double sa = a.value * x[a.variable], sb = b.value * x[b.variable];
+    EXPECT_NEAR(sa, sb, 0.25 * std::abs(sb) + 0.02 * big) << DesignTable()[static_cast<std::size_t>(a.variable)].name;
   }
 }
 
@@ -168,11 +170,8 @@ TEST_F(GradientAtDefault, UnstableCondensedModelIsAReportedFailure) {
   const QuicknessGradient g = Get(GradientMethod::kSs14);
   // In this model the 14-state condensation (lag and inflow condensed, flap kept) is unstable: the method
   // must say so instead of returning a gradient from a diverging response.
-  if (!g.ok) {
-    EXPECT_NE(g.message.find("unstable"), std::string::npos) << g.message;
-  } else {
-    for (const auto& c : g.components) EXPECT_TRUE(std::isfinite(c.value));
-  }
+  ASSERT_FALSE(g.ok);
+  EXPECT_NE(g.message.find("unstable"), std::string::npos) << g.message;
 }
 
 TEST_F(GradientAtDefault, BandwidthGradientMatchesAnIndependentFiniteDifferenceOfTheEvaluation) {

@@ -258,6 +258,7 @@ TEST(Taylor, AtTheFiniteDifferenceStepTheExpansionsReproduceTheExactConstraint) 
   const TaylorSlope* sl = p.SlopeOf(kRollPole);
   ASSERT_NE(sl, nullptr);
   ASSERT_TRUE(sl->ok);
+  ASSERT_TRUE(sl->dl1_dx.has_value());
   EXPECT_DOUBLE_EQ(*sl->dl1_dx, 0.0);
   const TaylorCase& small = st.cases[0];
   ASSERT_TRUE(small.ok) << small.message;

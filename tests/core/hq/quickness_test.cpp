@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "core/hq/metrics.hpp"
 
@@ -78,6 +79,31 @@ SecondOrderTruth Truth(double wn, double zeta, double amp) {
   return {amp * (1 + std::exp(-zeta * std::acos(-1.0) / r)),
           amp * (1 - std::exp(-2 * zeta * std::acos(-1.0) / r)),
           amp * wn * std::exp(-zeta * wn * tr), std::acos(-1.0) / wd, 2 * std::acos(-1.0) / wd};
+}
+
+// A peak inside the record followed by a monotone droop (no valley): delta_min = delta_pk at the
+// peak's time, not the attitude at the end of the record.
+TEST(Quickness, InteriorPeakWithoutValleyTakesDeltaMinAtThePeak) {
+  std::vector<double> t, att, rate;
+  const double dt = 0.01;
+  for (int i = 0; i <= 400; ++i) {
+    const double ti = i * dt;
+    // Rises as 1 - cos up to 0.2 rad at t = 1 s, then droops monotonically to 0.15 rad.
+    const double a = ti <= 1.0 ? 0.1 * (1.0 - std::cos(std::numbers::pi * ti))
+                               : 0.15 + 0.05 * std::exp(-(ti - 1.0));
+    const double r = ti <= 1.0 ? 0.1 * std::numbers::pi * std::sin(std::numbers::pi * ti)
+                               : -0.05 * std::exp(-(ti - 1.0));
+    t.push_back(ti);
+    att.push_back(a);
+    rate.push_back(r);
+  }
+  const auto q = ComputeQuickness(t, att, rate);
+  EXPECT_NEAR(q.delta_pk_rad, 0.2, 1e-6);
+  EXPECT_NEAR(q.t_pk_s, 1.0, 0.011);
+  EXPECT_FALSE(q.overshoot);
+  EXPECT_DOUBLE_EQ(q.delta_min_rad, q.delta_pk_rad);
+  EXPECT_DOUBLE_EQ(q.t_min_s, q.t_pk_s);
+  EXPECT_GT(q.delta_min_rad, att.back() + 0.04);  // not the final attitude
 }
 
 TEST(Quickness, OvershootingSecondOrderResponse) {
