@@ -251,6 +251,7 @@ std::string BuildProblem(const FrequencyResponse& data, TransferFunctionForm for
   if (data.value.size() != data.omega_rad_s.size()) {
     return "the frequency response has different numbers of frequencies and values";
   }
+  std::vector<double> band;
   for (std::size_t k = 0; k < data.omega_rad_s.size(); ++k) {
     const double w = data.omega_rad_s[k];
     if (!(w >= opt.omega_min_rad_s && w <= opt.omega_max_rad_s)) continue;
@@ -260,12 +261,35 @@ std::string BuildProblem(const FrequencyResponse& data, TransferFunctionForm for
     }
     if (std::abs(g) == 0.0)
       return fmt::format("the response is zero at {:.4g} rad/s (relative weights undefined)", w);
-    const double band = w <= opt.emphasis_max_rad_s ? 1.0 : opt.outside_emphasis_weight;
-    if (band <= 0.0) continue;
+    if (!pb.w.empty() && !(w > pb.w.back())) {
+      return fmt::format("the frequencies must be strictly increasing, but {:.6g} rad/s follows {:.6g} rad/s", w,
+                         pb.w.back());
+    }
     pb.w.push_back(w);
     pb.g.push_back(g);
-    pb.sqrt_weight.push_back(std::sqrt(band) / std::abs(g));
+    band.push_back(w <= opt.emphasis_max_rad_s ? 1.0 : opt.outside_emphasis_weight);
   }
+  // kFrequencyIntegral: Eq. (7) as the trapezoidal rule of an integral over frequency, divided by the
+  // band's width, so that neither the grid's spacing nor its number of points changes what is fitted.
+  const std::size_t n = pb.w.size();
+  const bool integral = opt.weighting == FitWeighting::kFrequencyIntegral && n > 1;
+  const double span = integral ? pb.w.back() - pb.w.front() : 1.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double width = integral ? 0.5 * (pb.w[std::min(k + 1, n - 1)] - pb.w[k == 0 ? 0 : k - 1]) : 1.0;
+    pb.sqrt_weight.push_back(std::sqrt(band[k] * width / span) / std::abs(pb.g[k]));
+  }
+  // Points of zero weight add nothing; dropping them keeps the Jacobian free of empty rows.
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (pb.sqrt_weight[k] <= 0.0) continue;
+    pb.w[kept] = pb.w[k];
+    pb.g[kept] = pb.g[k];
+    pb.sqrt_weight[kept] = pb.sqrt_weight[k];
+    ++kept;
+  }
+  pb.w.resize(kept);
+  pb.g.resize(kept);
+  pb.sqrt_weight.resize(kept);
   if (static_cast<int>(pb.w.size()) < pb.layout.size) {
     return fmt::format(
         "only {} frequency point(s) lie in {}-{} rad/s, fewer than the {} parameters of the form",
@@ -327,6 +351,17 @@ std::string_view ToString(TransferFunctionForm form) {
 }
 
 int NumParameters(TransferFunctionForm form) { return MakeLayout(form).size; }
+
+std::string_view ToString(FitWeighting weighting) {
+  return weighting == FitWeighting::kFrequencyIntegral ? "frequency-integral" : "per-point";
+}
+
+std::optional<FitWeighting> ParseFitWeighting(std::string_view name) {
+  for (FitWeighting w : {FitWeighting::kPerPoint, FitWeighting::kFrequencyIntegral}) {
+    if (name == ToString(w)) return w;
+  }
+  return std::nullopt;
+}
 
 std::string_view ToString(FitStatus status) {
   switch (status) {

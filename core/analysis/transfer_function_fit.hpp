@@ -8,17 +8,27 @@
 /// fits (steps 1-5 of "Low-Order Transfer Function Fits"). The perturbed fits are warm-started from
 /// the baseline fit.
 ///
-/// Error weighting (the paper leaves W1, W2 open; this is rotorhq's documented choice):
-///   W1(w_k) = W2(w_k) = b(w_k) / |G(w_k)|^2,
+/// Error weighting (the paper leaves W1, W2 open; these are rotorhq's documented choices):
+///   W1(w_k) = W2(w_k) = b(w_k) * q_k / |G(w_k)|^2,
 ///   b(w) = 1 on [omega_min, emphasis_max] (0.3-10 rad/s by default),
 ///          outside_emphasis_weight on (emphasis_max, omega_max] (10-20 rad/s, default 0.1), 0
-///          elsewhere.
+///          elsewhere;
+///   q_k = 1 for FitWeighting::kPerPoint (the default): every grid point weighs the same, so on the
+///         log-spaced grids the gradients use every decade weighs alike;
+///   q_k = dw_k / (w_last - w_first) for FitWeighting::kFrequencyIntegral, dw_k the trapezoidal
+///         width of point k: Eq. (7) becomes the quadrature of an integral over frequency, epsilon
+///         the b-weighted mean square relative error, and the fit no longer depends on the number or
+///         spacing of the points (3-10 rad/s then weighs about ten times 0.3-1 rad/s).
 /// Dividing by |G|^2 makes Eq. (7) a relative error: for small errors each point contributes about
 /// b * [(ln |G_L/G|)^2 + (arg G_L/G)^2], i.e. magnitude in nepers and phase in radians weigh
 /// equally, so the many decades of gain across the band do not let the low-frequency points
 /// dominate.
+///
+/// Which weighting gives the better gradients depends on the design; on the BO-105-class model
+/// neither is better everywhere (README, "How the results compare with the paper", Fig. 2).
 
 #include <complex>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -63,12 +73,23 @@ struct LowOrderTransferFunction {
   LinearModel ToStateSpace() const;
 };
 
+/// How the points of the fit band are weighted in Eq. (7) (see the file comment).
+enum class FitWeighting {
+  kPerPoint,           ///< every frequency point alike
+  kFrequencyIntegral,  ///< trapezoidal quadrature over frequency (grid-independent)
+};
+
+/// "per-point", "frequency-integral".
+std::string_view ToString(FitWeighting weighting);
+std::optional<FitWeighting> ParseFitWeighting(std::string_view name);
+
 /// Options of FitTransferFunction, with documented defaults (the paper's band and emphasis).
 struct TransferFunctionFitOptions {
   double omega_min_rad_s = 0.3;      ///< lower end of the fit band (rad/s)
   double omega_max_rad_s = 20.0;     ///< upper end of the fit band (rad/s)
   double emphasis_max_rad_s = 10.0;  ///< upper end of the emphasised band [omega_min, emphasis_max]
   double outside_emphasis_weight = 0.1;  ///< band factor b(w) above emphasis_max (0..1)
+  FitWeighting weighting = FitWeighting::kPerPoint;  ///< q_k of the file comment
   int max_iterations = 200;              ///< Levenberg-Marquardt iterations per start
   double function_tolerance =
       1e-10;  ///< converged when an accepted step reduces epsilon by less than this (relative)

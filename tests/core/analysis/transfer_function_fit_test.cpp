@@ -87,6 +87,64 @@ TEST(FitTransferFunction, WarmStartFromTheBaselineConvergesInFewIterations) {
   EXPECT_LT(warm.iterations, cold.iterations + 1);
 }
 
+// With FitWeighting::kFrequencyIntegral, Eq. (7) is a quadrature of an integral over frequency: a denser
+// grid, or a linearly spaced one, fits the same model and reports the same epsilon, which is then the
+// b-weighted mean square relative error recomputed here. The default per-point weighting is not
+// grid-independent: on a linear grid it weighs the high frequencies far more than on a log grid.
+TEST(FitTransferFunction, TheFrequencyIntegralWeightingDoesNotDependOnTheGrid) {
+  const auto fifth = [](double w) {
+    const Complex s(0.0, w);
+    const auto base = Make(TransferFunctionForm::kThreePolesOneZero, 40.0, 3.0, 0.5, 0.5, 7.0);
+    return base.EvaluateAt(s) * (35.0 * 35.0 / (s * s + 2.0 * 0.7 * 35.0 * s + 35.0 * 35.0));
+  };
+  std::vector<double> lin;
+  std::vector<Complex> v;
+  for (int k = 0; k <= 400; ++k) lin.push_back(0.3 + (20.0 - 0.3) * k / 400.0);
+  for (double w : lin) v.push_back(fifth(w));
+  const auto linear_data = MakeFrequencyResponse(lin, v);
+  const auto form = TransferFunctionForm::kThreePolesOneZero;
+  TransferFunctionFitOptions integral;
+  integral.weighting = FitWeighting::kFrequencyIntegral;
+  const auto coarse = FitTransferFunction(Sample(fifth, 0.3, 20.0, 60), form, integral);
+  const auto fine = FitTransferFunction(Sample(fifth, 0.3, 20.0, 400), form, integral);
+  const auto linear = FitTransferFunction(linear_data, form, integral);
+  ASSERT_TRUE(coarse.Usable() && fine.Usable() && linear.Usable());
+  ExpectSameParameters(coarse.model, fine.model, 0.02);
+  ExpectSameParameters(linear.model, fine.model, 0.02);
+  EXPECT_NEAR(coarse.epsilon, fine.epsilon, 0.05 * fine.epsilon);
+  EXPECT_NEAR(linear.epsilon, fine.epsilon, 0.05 * fine.epsilon);
+  double eps = 0.0;
+  for (std::size_t k = 0; k < lin.size(); ++k) {
+    const double width = 0.5 * (lin[std::min(k + 1, lin.size() - 1)] - lin[k == 0 ? 0 : k - 1]);
+    eps += (lin[k] <= 10.0 ? 1.0 : 0.1) * width / (20.0 - 0.3) * std::norm(linear.model.Evaluate(lin[k]) - v[k]) /
+           std::norm(v[k]);
+  }
+  EXPECT_NEAR(linear.epsilon, eps, 1e-9 * eps);
+  // The per-point default on the linear grid lands elsewhere (its gain differs by more than 10 %).
+  const auto per_point_log = FitTransferFunction(Sample(fifth, 0.3, 20.0, 400), form);
+  const auto per_point_linear = FitTransferFunction(linear_data, form);
+  ASSERT_TRUE(per_point_log.Usable() && per_point_linear.Usable());
+  EXPECT_GT(std::abs(per_point_linear.model.gain - per_point_log.model.gain), 0.1 * std::abs(per_point_log.model.gain));
+}
+
+TEST(FitTransferFunction, WeightingNamesRoundTrip) {
+  for (FitWeighting w : {FitWeighting::kPerPoint, FitWeighting::kFrequencyIntegral}) {
+    EXPECT_EQ(ParseFitWeighting(ToString(w)), w);
+  }
+  EXPECT_FALSE(ParseFitWeighting("log").has_value());
+}
+
+TEST(FitTransferFunction, FrequenciesOutOfOrderAreAReportedFailure) {
+  // MakeFrequencyResponse refuses such data; a hand-filled FrequencyResponse gets the same answer from the fit.
+  FrequencyResponse data;
+  data.omega_rad_s = LogFrequencyGrid(0.3, 20.0, 30);
+  std::swap(data.omega_rad_s[3], data.omega_rad_s[4]);
+  for (double x : data.omega_rad_s) data.value.push_back(1.0 / Complex(1.0, x));
+  const auto fit = FitTransferFunction(data, TransferFunctionForm::kThreePoles);
+  EXPECT_EQ(fit.status, FitStatus::kFailed);
+  EXPECT_NE(fit.message.find("strictly increasing"), std::string::npos) << fit.message;
+}
+
 // A known 5th-order system: the Eq. (5) form in series with a second-order actuator.
 Complex FifthOrder(double w) {
   const Complex s(0.0, w);
