@@ -67,9 +67,9 @@ static_assert(
     sizeof(ProblemSettings) ==
         sizeof(ManeuverSettings) + sizeof(ObjectiveSettings) + sizeof(ConstraintSettings),
     "ProblemSettings changed: update the problem reader and writer in sessions/session.cpp");
-// Three enums and max_iterations; use_move_limits padded to 8; four doubles; frozen padded to 16.
+// Four enums and max_iterations; use_move_limits padded to 4; four doubles; frozen padded to 16.
 static_assert(sizeof(OptimizerSettings) ==
-                  4 * sizeof(int) + sizeof(double) + 4 * sizeof(double) + 16,
+                  5 * sizeof(int) + sizeof(int) + 4 * sizeof(double) + 16,
               "OptimizerSettings changed: update kOptimizerFields in sessions/session.cpp and the "
               "session tests");
 static_assert(
@@ -168,6 +168,8 @@ const std::array<Field<OptimizerSettings>, 6> kOptimizerFields = {{
 
 const std::array<std::string_view, 4> kOptimizerExtraKeys = {"algorithm", "roll_quickness_gradient",
                                                              "pitch_quickness_gradient", "frozen"};
+// Optional (sessions written before it existed use the default).
+constexpr std::string_view kFitWeightingKey = "fit_weighting";
 const std::array<std::string_view, 5> kAircraftGroups = {"rotor", "tail_rotor", "fuselage", "fcs",
                                                          "environment"};
 
@@ -582,7 +584,7 @@ GradientMethod ReadGradientMethod(const Reader& r, const Pointer& p) {
 OptimizerSettings ReadOptimizer(const Reader& r, const Pointer& p) {
   std::vector<std::string_view> keys = KeysOf(kOptimizerFields);
   keys.insert(keys.end(), kOptimizerExtraKeys.begin(), kOptimizerExtraKeys.end());
-  r.Object(p, keys);
+  r.Object(p, keys, {kFitWeightingKey});
   OptimizerSettings s;
   const std::string algorithm = r.String(p / "algorithm");
   if (const auto a = ParseAlgorithm(algorithm)) {
@@ -594,6 +596,15 @@ OptimizerSettings ReadOptimizer(const Reader& r, const Pointer& p) {
   }
   s.roll_quickness_gradient = ReadGradientMethod(r, p / "roll_quickness_gradient");
   s.pitch_quickness_gradient = ReadGradientMethod(r, p / "pitch_quickness_gradient");
+  if (r.At(p).contains(kFitWeightingKey)) {
+    const Pointer wp = p / std::string(kFitWeightingKey);
+    const std::string name = r.String(wp);
+    if (const auto w = ParseFitWeighting(name)) {
+      s.fit_weighting = *w;
+    } else {
+      r.Fail(wp, fmt::format("unknown fit weighting \"{}\" (expected one of: per-point, frequency-integral)", name));
+    }
+  }
   ReadFields(r, p, s, kOptimizerFields);
   const Pointer fp = p / "frozen";
   const json& frozen = r.At(fp);
@@ -896,6 +907,7 @@ OrderedJson ToJson(const Session& s) {
   opt["algorithm"] = ToString(s.optimizer.algorithm);
   opt["roll_quickness_gradient"] = ToString(s.optimizer.roll_quickness_gradient);
   opt["pitch_quickness_gradient"] = ToString(s.optimizer.pitch_quickness_gradient);
+  opt[std::string(kFitWeightingKey)] = ToString(s.optimizer.fit_weighting);
   const OrderedJson numbers = FieldsToJson(s.optimizer, kOptimizerFields);
   for (const auto& item : numbers.items()) opt[item.key()] = item.value();
   OrderedJson frozen = OrderedJson::array();
@@ -1016,7 +1028,7 @@ bool operator==(const Session& a, const Session& b) {
   const bool same_optimizer = o.algorithm == q.algorithm &&
                               o.roll_quickness_gradient == q.roll_quickness_gradient &&
                               o.pitch_quickness_gradient == q.pitch_quickness_gradient &&
-                              o.frozen == q.frozen && SameFields(o, q, kOptimizerFields);
+                              o.fit_weighting == q.fit_weighting && o.frozen == q.frozen && SameFields(o, q, kOptimizerFields);
   return a.name == b.name && same_aircraft && same_design(a.design, b.design) &&
          same_design(a.initial_design, b.initial_design) && a.links == b.links &&
          a.spec_file == b.spec_file && same_problem && same_optimizer && a.notes == b.notes &&

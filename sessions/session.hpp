@@ -16,6 +16,7 @@
 ///     "spec_file": null | "path",                // relative to the session file's folder
 ///     "problem": {"maneuvers": {...}, "objective": {...}, "constraints": {...}},
 ///     "optimizer": {"algorithm": "slsqp", "roll_quickness_gradient": "tf3", ...,
+///                   "fit_weighting": "per-point",  // optional (older files): per-point
 ///                   "frozen": ["k_beta"]},
 ///     "history": [{"k": 0, "kind": "iteration", ..., "design": {...},
 ///                  "control_effort_deg2_s": ...}],

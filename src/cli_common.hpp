@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/optimize/settings.hpp"
+
 namespace rotorhq::cli {
 
 /// The action of the sub-command the user chose; set by that sub-command's parse callback and run after
@@ -40,6 +42,11 @@ void RegisterOptimizeCommand(CLI::App& app, Runner& selected); // optimize
 void RegisterTuiCommand(CLI::App& app, Runner& selected);       // tui [FILE]: the workbench (ui/app/app.hpp)
 void RegisterReproduceCommand(CLI::App& app, Runner& selected); // reproduce table1|fig2|...|all
 void RegisterSessionCommands(CLI::App& app, Runner& selected);  // session new, show, validate, upgrade
+
+/// The --gradients / --method and --fit-weighting values, or a UsageError naming the choices
+/// (gradient_command.cpp).
+GradientMethod ParseMethodOrThrow(const std::string& text);
+FitWeighting ParseFitWeightingOrThrow(const std::string& text);
 
 /// What `rotorhq` does without a command: the default case's trim, modes and a roll-step summary.
 int RunDefaultSummary();

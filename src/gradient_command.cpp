@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <memory>
+#include <optional>
 
 #include "core/design/gradient.hpp"
 #include "src/case.hpp"
@@ -24,6 +25,11 @@ int ParseConstraintName(const std::string& text) {
   std::string known;
   for (auto n : ConstraintNames()) known += (known.empty() ? "" : ", ") + std::string(n);
   throw UsageError(fmt::format("unknown constraint '{}'; known: {}.", text, known));
+}
+
+FitWeighting ParseFitWeightingOrThrow(const std::string& text) {
+  if (auto w = ParseFitWeighting(text)) return *w;
+  throw UsageError(fmt::format("unknown fit weighting '{}'; use per-point or frequency-integral.", text));
 }
 
 GradientMethod ParseMethodOrThrow(const std::string& text) {
@@ -73,6 +79,7 @@ struct GradientCommandOptions {
   std::string method = "full";
   std::string constraint = "roll quickness";
   double relative_step = 1e-3;
+  std::optional<std::string> fit_weighting;
   bool json = false;
   std::string session;
 };
@@ -81,6 +88,8 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
   const GradientMethod method = ParseMethodOrThrow(o.method);
   const int constraint = ParseConstraintName(o.constraint);
   if (!(o.relative_step > 1e-7 && o.relative_step <= 0.1)) throw UsageError("--step must be in (1e-7, 0.1] (a fraction of |X_i|).");
+  const std::optional<FitWeighting> weighting =
+      o.fit_weighting ? std::optional(ParseFitWeightingOrThrow(*o.fit_weighting)) : std::nullopt;
   const Case c = LoadCaseForCommand(o.session);
   const Problem p = MakeProblem(c, po);
   const Evaluation base = Evaluate(p, c.design());
@@ -90,6 +99,7 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
   }
   GradientOptions go;
   go.relative_step = o.relative_step;
+  go.fit.weighting = weighting.value_or(c.session.optimizer.fit_weighting);
   PerturbationSet set(p, base, go);
   if (KindOf(constraint) != ConstraintKind::kQuickness) {
     std::string message;
@@ -124,6 +134,10 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
   const QuicknessGradient g = QuicknessConstraintGradient(set, constraint, method);
   if (o.json) {
     Json j = QuicknessGradientToJson(g, c.design());
+    if (g.low_order_point && g.method != GradientMethod::kSs4 && g.method != GradientMethod::kSs10 &&
+        g.method != GradientMethod::kSs14) {
+      j["fit_weighting"] = std::string(ToString(go.fit.weighting));
+    }
     j["case"] = c.label;
     fmt::print("{}\n", j.dump(2));
     return g.ok ? kExitOk : kExitNumerical;
@@ -135,8 +149,10 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
              "dg/dy = {:+.4f} s (foot on the {})\n",
              g.g, g.point.x * kDeg, g.point.y, g.geometry.dg_dx, g.geometry.dg_dy, hq::ToString(g.geometry.element));
   if (g.low_order_point) {
-    fmt::print("  low-order baseline point ({:.3f} deg, {:.4f} 1/s), {:.2f} ms; {}\n", g.low_order_point->x * kDeg,
-               g.low_order_point->y, g.baseline_seconds * 1e3, g.low_order_description);
+    const bool fit = g.method == GradientMethod::kTf3 || g.method == GradientMethod::kTf21 || g.method == GradientMethod::kTf31;
+    fmt::print("  low-order baseline point ({:.3f} deg, {:.4f} 1/s), {:.2f} ms; {}{}\n", g.low_order_point->x * kDeg,
+               g.low_order_point->y, g.baseline_seconds * 1e3, g.low_order_description,
+               fit ? fmt::format("; fit weighting {}", ToString(go.fit.weighting)) : "");
   }
   if (!g.message.empty()) fmt::print("  {}\n", g.message);
   fmt::print("\n  {:<8} {:>13} {:>12} {:>13} {:>13} {:>10} {:>10}  {}\n", "X", "dg/dX", "X dg/dX", "dx/dX deg", "dy/dX 1/s",
@@ -164,6 +180,8 @@ void RegisterGradientCommand(CLI::App& app, Runner& selected) {
   cmd->add_option("--method", o->method, "gradient method")->capture_default_str();
   cmd->add_option("--constraint", o->constraint, "constraint name, e.g. 'roll quickness' or pitch-quickness")->capture_default_str();
   cmd->add_option("--step", o->relative_step, "finite-difference step as a fraction of |X_i|")->capture_default_str();
+  cmd->add_option("--fit-weighting", o->fit_weighting,
+                  "Eq. (7) weighting of the tf3/tf21/tf31 fits: per-point or frequency-integral (default: the session's; per-point)");
   cmd->add_flag("--json", o->json, "machine-readable output");
   AddProblemOptions(cmd, *po);
   AddSessionOption(cmd, o->session);

@@ -20,8 +20,6 @@
 
 namespace rotorhq::cli {
 
-GradientMethod ParseMethodOrThrow(const std::string& text);  // gradient_command.cpp
-
 Json DesignToJson(const Design& d) {
   Json j = Json::object();
   for (int i = 0; i < kNumDesignVariables; ++i) j[std::string(DesignTable()[static_cast<std::size_t>(i)].name)] = d[i];
@@ -69,6 +67,7 @@ Json OptimizationToJson(const Optimizer& opt) {
   j["wall_time_s"] = s.wall_time_s;
   j["algorithm"] = std::string(ToString(opt.settings().algorithm));
   j["gradients"] = std::string(ToString(opt.settings().roll_quickness_gradient));
+  j["fit_weighting"] = std::string(ToString(opt.settings().fit_weighting));
   j["final_design"] = DesignToJson(opt.current().design);
   return j;
 }
@@ -78,6 +77,7 @@ namespace {
 // Flags left out keep the session's optimizer settings (the defaults for a new session).
 struct OptimizeOptions {
   std::optional<std::string> gradients;
+  std::optional<std::string> fit_weighting;
   std::optional<std::string> algorithm;
   std::optional<int> max_iterations;
   std::optional<double> move_limit;
@@ -93,6 +93,7 @@ struct OptimizeOptions {
 OptimizerSettings SettingsFor(const sessions::Session& session, const OptimizeOptions& o) {
   OptimizerSettings s = session.optimizer;
   if (o.gradients) s.roll_quickness_gradient = s.pitch_quickness_gradient = ParseMethodOrThrow(*o.gradients);
+  if (o.fit_weighting) s.fit_weighting = ParseFitWeightingOrThrow(*o.fit_weighting);
   if (o.algorithm) {
     const auto alg = ParseAlgorithm(*o.algorithm);
     if (!alg) throw UsageError(fmt::format("unknown algorithm '{}'; use slsqp, ccsa or cobyla.", *o.algorithm));
@@ -190,8 +191,11 @@ int RunOptimize(const OptimizeOptions& o, const ProblemOptions& po) {
     if (!recorder.error().empty()) opt.RequestCancel();
   });
   if (!o.json && !o.quiet) {
-    fmt::print("Optimizing {} with {} subproblems and {} quickness gradients (move limit {}), at most {} iterations\n",
+    const bool fit = s.roll_quickness_gradient == GradientMethod::kTf3 || s.roll_quickness_gradient == GradientMethod::kTf21 ||
+                     s.roll_quickness_gradient == GradientMethod::kTf31;
+    fmt::print("Optimizing {} with {} subproblems and {} quickness gradients{} (move limit {}), at most {} iterations\n",
                c.label, ToString(s.algorithm), ToString(s.roll_quickness_gradient),
+               fit ? fmt::format(" (fits weighted {})", ToString(s.fit_weighting)) : "",
                s.use_move_limits ? fmt::format("{:.0f} %", 100 * s.move_limit_fraction) : "off", s.max_iterations);
     if (recorder.active()) {
       fmt::print("  every iteration is journalled to {} as it is made\n", sessions::JournalPath(c.session_path));
@@ -265,6 +269,7 @@ void RegisterOptimizeCommand(CLI::App& app, Runner& selected) {
   auto po = std::make_shared<ProblemOptions>();
   auto* cmd = app.add_subcommand("optimize", "Optimize the design: minimise violations while infeasible, then the control effort");
   cmd->add_option("--gradients", o->gradients, "quickness gradient method: full, full-central, tf3, tf21, tf31, ss4, ss10, ss14 (default: the session's; tf3)");
+  cmd->add_option("--fit-weighting", o->fit_weighting, "Eq. (7) weighting of the tf3/tf21/tf31 fits: per-point or frequency-integral (default: the session's; per-point)");
   cmd->add_option("--algorithm", o->algorithm, "NLopt algorithm for the approximate subproblems: slsqp, ccsa, cobyla (default: the session's; slsqp)");
   cmd->add_option("--max-iter", o->max_iterations, "maximum number of accepted iterations (default: the session's; 40)");
   cmd->add_option("--move-limit", o->move_limit, "move limit per iteration, fraction of each variable (default: the session's; 0.4)");

@@ -72,6 +72,7 @@ struct ReproduceOptions {
   bool quick = false;
   int threads = 2;
   std::string session;  ///< the case to start from (default: the built-in bo105-hover)
+  std::optional<std::string> fit_weighting;  ///< of the tf fits (default: the session's)
 };
 
 // The paper's Table 1 (CPU s per gradient component, relative cost with full = 100).
@@ -213,11 +214,21 @@ class Context {
       : options(std::move(o)),
         the_case(std::move(c)),
         problem(std::move(p)),
+        weighting(options.fit_weighting ? ParseFitWeightingOrThrow(*options.fit_weighting)
+                                        : the_case.session.optimizer.fit_weighting),
         tty_(isatty(STDERR_FILENO) != 0) {}
 
   const ReproduceOptions options;
   const Case the_case;
   const Problem problem;
+  const FitWeighting weighting;  ///< Eq. (7) weighting of every tf fit made here
+
+  /// Gradient options with this run's fit weighting.
+  GradientOptions MakeGradientOptions() const {
+    GradientOptions go;
+    go.fit.weighting = weighting;
+    return go;
+  }
   Json results = Json::object();
   std::vector<std::string> files;
 
@@ -261,6 +272,7 @@ class Context {
     OptimizerSettings s;
     s.algorithm = Algorithm::kSlsqp;
     s.roll_quickness_gradient = s.pitch_quickness_gradient = m;
+    s.fit_weighting = weighting;
     s.max_iterations = options.quick ? 3 : 40;
     s.use_move_limits = true;
     s.move_limit_fraction = 0.4;
@@ -406,7 +418,7 @@ void Table1(Context& ctx) {
     std::vector<double> ex, in, bl, tot, per_min, per_max;
     for (int r = 0; r < repeats; ++r) {
       // A fresh perturbation set per run: nothing is reused from another method.
-      PerturbationSet set(ctx.problem, base, GradientOptions{});
+      PerturbationSet set(ctx.problem, base, ctx.MakeGradientOptions());
       const double t0 = ThreadCpuSeconds();
       const QuicknessGradient g = QuicknessConstraintGradient(set, kRollQuickness, m);
       const double total = ThreadCpuSeconds() - t0;
@@ -547,7 +559,11 @@ void Fig2(Context& ctx) {
     bool exact_ok = false, approx_ok = false;
     std::string note;
   };
-  std::vector<Item> items;
+  std::vector<Item> items, other_items;
+  const FitWeighting other = ctx.weighting == FitWeighting::kPerPoint ? FitWeighting::kFrequencyIntegral
+                                                                      : FitWeighting::kPerPoint;
+  constexpr std::array<GradientMethod, 3> kFitMethods = {GradientMethod::kTf3, GradientMethod::kTf21,
+                                                         GradientMethod::kTf31};
   std::vector<std::string> design_notes;
   for (std::size_t k = 0; k < path.size(); ++k) {
     ctx.Progress(fmt::format("fig2: design {} of {}", k + 1, path.size()));
@@ -557,7 +573,7 @@ void Fig2(Context& ctx) {
       continue;
     }
     for (double h : steps) {
-      GradientOptions go;
+      GradientOptions go = ctx.MakeGradientOptions();
       go.relative_step = h;
       go.skip.fill(true);
       for (int v : vars) go.skip[static_cast<std::size_t>(v)] = false;
@@ -590,6 +606,28 @@ void Fig2(Context& ctx) {
           if (!found) it.note += (it.note.empty() ? "" : "; ") + approx.message;
           items.push_back(it);
         }
+      }
+    }
+    // The other Eq. (7) weighting at 0.1 % steps (the exact values are those above).
+    GradientOptions go = ctx.MakeGradientOptions();
+    go.fit.weighting = other;
+    go.relative_step = steps[0];
+    go.skip.fill(true);
+    for (int v : vars) go.skip[static_cast<std::size_t>(v)] = false;
+    PerturbationSet set(ctx.problem, ev, go);
+    for (GradientMethod m : kFitMethods) {
+      const QuicknessGradient approx = QuicknessConstraintGradient(set, kRollQuickness, m);
+      for (const Item& base : items) {
+        if (base.design != static_cast<int>(k) || base.step != steps[0] || base.method != m) continue;
+        Item it = base;
+        it.approx_ok = false;
+        it.approx = 0;
+        for (const auto& c : approx.components) {
+          if (c.variable != it.variable) continue;
+          it.approx = c.value;
+          it.approx_ok = c.ok;
+        }
+        other_items.push_back(it);
       }
     }
   }
@@ -637,35 +675,37 @@ void Fig2(Context& ctx) {
     double median_rel = 0, max_rel = 0, mean_abs_exact = 0, mean_abs_approx = 0;
     int failed = 0;
   };
+  const auto summarize = [&](const std::vector<Item>& from, GradientMethod m, double h, int v) {
+    Summary s{m, h, v};
+    std::vector<double> rels;
+    for (const Item& it : from) {
+      if (it.method != m || it.step != h || it.variable != v) continue;
+      if (!(it.exact_ok && it.approx_ok) || it.exact == 0) {
+        ++s.failed;
+        continue;
+      }
+      ++s.n;
+      s.sign += (it.approx > 0) == (it.exact > 0) ? 1 : 0;
+      rels.push_back(std::abs(it.approx - it.exact) / std::abs(it.exact));
+      s.mean_abs_exact += std::abs(it.x * it.exact);
+      s.mean_abs_approx += std::abs(it.x * it.approx);
+    }
+    if (s.n) {
+      s.mean_abs_exact /= s.n;
+      s.mean_abs_approx /= s.n;
+    }
+    s.median_rel = Median(rels);
+    s.max_rel = MaxOf(rels);
+    return s;
+  };
   std::vector<Summary> sums;
   for (GradientMethod m : kLowOrderMethods) {
     for (double h : steps) {
-      for (int v : vars) {
-        Summary s{m, h, v};
-        std::vector<double> rels;
-        for (const Item& it : items) {
-          if (it.method != m || it.step != h || it.variable != v) continue;
-          if (!(it.exact_ok && it.approx_ok) || it.exact == 0) {
-            ++s.failed;
-            continue;
-          }
-          ++s.n;
-          s.sign += (it.approx > 0) == (it.exact > 0) ? 1 : 0;
-          rels.push_back(std::abs(it.approx - it.exact) / std::abs(it.exact));
-          s.mean_abs_exact += std::abs(it.x * it.exact);
-          s.mean_abs_approx += std::abs(it.x * it.approx);
-        }
-        if (s.n) {
-          s.mean_abs_exact /= s.n;
-          s.mean_abs_approx /= s.n;
-        }
-        s.median_rel = Median(rels);
-        s.max_rel = MaxOf(rels);
-        sums.push_back(s);
-      }
+      for (int v : vars) sums.push_back(summarize(items, m, h, v));
     }
   }
-  ctx.Print("\n  tf31 (three poles, one zero - the paper's Fig. 2 model) against full:\n");
+  ctx.Print("\n  tf31 (three poles, one zero - the paper's Fig. 2 model) against full, fits weighted {}:\n",
+            ToString(ctx.weighting));
   ctx.Print("  {:<7} {:<16} {:>11} {:>15} {:>13} {:>17} {:>17}\n", "step", "variable",
             "signs agree", "|rel.err| median", "|rel.err| max", "|X dg/dX| full", "|X dg/dX| tf31");
   Json jsum = Json::array();
@@ -740,6 +780,88 @@ void Fig2(Context& ctx) {
       "derivatives are very "
       "small; 0.1 % is the best step.\n");
 
+  // The Eq. (7) weighting, which the paper leaves open, side by side at 0.1 % steps.
+  ctx.Print("\n  Eq. (7) weighting of the fits (W1 = W2; the paper leaves them open), tf31 at 0.1 % steps:\n");
+  ctx.Print("    {:<20} {:>9} {:>7} {:>6}   {:>9} {:>7} {:>6}   {:>9} {:>7}   {}\n", "weighting", "X1 signs", "median",
+            "max", "X5 signs", "median", "max", "X8 signs", "median", "X1, X5 within 50 %");
+  Json jweighting = Json::array();
+  for (FitWeighting w : {FitWeighting::kPerPoint, FitWeighting::kFrequencyIntegral}) {
+    const std::vector<Item>& from = w == ctx.weighting ? items : other_items;
+    const Summary x1w = summarize(from, GradientMethod::kTf31, steps[0], kGainRoll);
+    const Summary x5w = summarize(from, GradientMethod::kTf31, steps[0], kRollPole);
+    const Summary x8w = summarize(from, GradientMethod::kTf31, steps[0], kLagStiffness);
+    const bool ok50 = x1w.n > 0 && x5w.n > 0 && x1w.max_rel <= 0.5 && x5w.max_rel <= 0.5;
+    ctx.Print("    {:<20} {:>9} {:>6.0f}% {:>5.0f}%   {:>9} {:>6.0f}% {:>5.0f}%   {:>9} {:>6.0f}%   {}\n",
+              fmt::format("{}{}", ToString(w), w == ctx.weighting ? " (this run)" : ""),
+              fmt::format("{}/{}", x1w.sign, x1w.n), 100 * x1w.median_rel, 100 * x1w.max_rel,
+              fmt::format("{}/{}", x5w.sign, x5w.n), 100 * x5w.median_rel, 100 * x5w.max_rel,
+              fmt::format("{}/{}", x8w.sign, x8w.n), 100 * x8w.median_rel, ok50 ? "yes" : "no");
+    std::string others;
+    for (GradientMethod m : {GradientMethod::kTf3, GradientMethod::kTf21}) {
+      const Summary a = summarize(from, m, steps[0], kGainRoll), b = summarize(from, m, steps[0], kRollPole);
+      others += fmt::format("{}{} X1 {:.0f}% (max {:.0f}%), X5 {:.0f}%", others.empty() ? "" : "; ", ToString(m),
+                            100 * a.median_rel, 100 * a.max_rel, 100 * b.median_rel);
+    }
+    ctx.Print("    {:<20} medians: {}\n", "", others);
+    jweighting.push_back({{"weighting", std::string(ToString(w))},
+                          {"x1", {{"sign_agree", x1w.sign}, {"n", x1w.n}, {"median_abs_relative_error", JNum(x1w.median_rel)},
+                                  {"max_abs_relative_error", JNum(x1w.max_rel)}}},
+                          {"x5", {{"sign_agree", x5w.sign}, {"n", x5w.n}, {"median_abs_relative_error", JNum(x5w.median_rel)},
+                                  {"max_abs_relative_error", JNum(x5w.max_rel)}}},
+                          {"x8", {{"sign_agree", x8w.sign}, {"n", x8w.n}, {"median_abs_relative_error", JNum(x8w.median_rel)}}},
+                          {"x1_x5_within_50_percent", ok50}});
+  }
+  // Every component at the start design: which signs each weighting gets, for the components that
+  // matter by either measure (|dg/dX| or |X dg/dX| at least 10 % of the largest).
+  Json jstart = Json::array();
+  if (!path.empty()) {
+    const Evaluation ev0 = Evaluate(ctx.problem, path[0].design);
+    if (ev0.ok()) {
+      GradientOptions go = ctx.MakeGradientOptions();
+      go.relative_step = steps[0];
+      PerturbationSet full_set(ctx.problem, ev0, go);
+      const QuicknessGradient exact = QuicknessConstraintGradient(full_set, kRollQuickness, GradientMethod::kFull);
+      ctx.Print("    start design, all 9 components of tf31 against full (components of at least 10 % of the largest):\n");
+      for (FitWeighting w : {FitWeighting::kPerPoint, FitWeighting::kFrequencyIntegral}) {
+        GradientOptions gw = go;
+        gw.fit.weighting = w;
+        PerturbationSet set(ctx.problem, ev0, gw);
+        const QuicknessGradient approx = QuicknessConstraintGradient(set, kRollQuickness, GradientMethod::kTf31);
+        if (!exact.ok || !approx.ok) {
+          ctx.Print("    {:<20} failed: {}\n", ToString(w), exact.ok ? approx.message : exact.message);
+          continue;
+        }
+        std::string verdicts;
+        Json jw = {{"weighting", std::string(ToString(w))}};
+        for (bool scaled : {false, true}) {
+          const auto size = [&](const GradientComponent& c) {
+            return std::abs(scaled ? c.value * ev0.design[c.variable] : c.value);
+          };
+          double largest = 0;
+          for (const auto& c : exact.components) largest = std::max(largest, size(c));
+          int n = 0, agree = 0;
+          std::string differ;
+          for (std::size_t i = 0; i < exact.components.size() && i < approx.components.size(); ++i) {
+            const auto& e = exact.components[i];
+            if (size(e) < 0.1 * largest) continue;
+            ++n;
+            if ((e.value > 0) == (approx.components[i].value > 0)) {
+              ++agree;
+            } else {
+              differ += fmt::format("{}{}", differ.empty() ? "" : ", ", VarName(e.variable));
+            }
+          }
+          jw[scaled ? "by_abs_X_dg_dX" : "by_abs_dg_dX"] = {{"sign_agree", agree}, {"n", n}, {"differ", differ}};
+          verdicts += fmt::format("{}{}/{} signs by {}{}", verdicts.empty() ? "" : "; ", agree, n,
+                                  scaled ? "|X dg/dX|" : "|dg/dX|", differ.empty() ? "" : " (" + differ + " differs)");
+        }
+        ctx.Print("    {:<20} {}\n", ToString(w), verdicts);
+        jstart.push_back(jw);
+      }
+    }
+  }
+  ctx.Print("    (--fit-weighting chooses the weighting of a run; the README explains the default)\n");
+
   // Figures: one per step size, a panel per variable, tf31 only (as the paper).
   for (std::size_t si = 0; si < steps.size(); ++si) {
     svg::Figure f;
@@ -783,7 +905,10 @@ void Fig2(Context& ctx) {
   ctx.results["fig2"] = {{"designs", jdesigns},
                          {"summary", jsum},
                          {"x1_x5_signs_agree", signs},
-                         {"x1_x5_within_50_percent", within50}};
+                         {"x1_x5_within_50_percent", within50},
+                         {"fit_weighting", std::string(ToString(ctx.weighting))},
+                         {"weightings", jweighting},
+                         {"start_design_tf31_signs", jstart}};
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -798,7 +923,7 @@ void Fig3(Context& ctx) {
   const std::vector<double> fractions =
       ctx.options.quick ? std::vector<double>{0.1} : std::vector<double>{0.1, 0.2};
 
-  GradientOptions go;
+  GradientOptions go = ctx.MakeGradientOptions();
   go.skip.fill(true);
   for (int v : vars) go.skip[static_cast<std::size_t>(v)] = false;
   PerturbationSet set(ctx.problem, base, go);
@@ -2111,6 +2236,7 @@ int RunReproduce(const ReproduceOptions& o, const ProblemOptions& po) {
     }
   }
   if (o.threads < 1 || o.threads > 16) throw UsageError("--threads must be between 1 and 16.");
+  if (o.fit_weighting) ParseFitWeightingOrThrow(*o.fit_weighting);
   if (o.out.empty()) throw UsageError("--out needs a folder name.");
   // Always in the order of `all`, so that shared optimization runs are made once and in full first.
   std::vector<std::string_view> todo;
@@ -2195,6 +2321,10 @@ void RegisterReproduceCommand(CLI::App& app, Runner& selected) {
   cmd->add_flag(
       "--quick", o->quick,
       "reduced sizes for tests (fewer designs, changes and iterations; not the paper's settings)");
+  cmd->add_option("--fit-weighting", o->fit_weighting,
+                  "Eq. (7) weighting of the tf3/tf21/tf31 fits: per-point or frequency-integral (default: the "
+                  "session's; per-point); fig2 also shows the other one")
+      ->capture_default_str();
   cmd->add_option("--threads", o->threads,
                   "worker threads for independent evaluations and optimization runs")
       ->capture_default_str();

@@ -186,6 +186,7 @@ bool Optimizer::ComputeGradient() {
   GradientOptions go;
   go.relative_step = settings_.relative_step;
   go.step_floor_fraction = settings_.step_floor_fraction;
+  go.fit.weighting = settings_.fit_weighting;
   go.bounds = bounds_;
   for (int i = 0; i < kNumDesignVariables; ++i) go.skip[static_cast<std::size_t>(i)] = settings_.frozen[static_cast<std::size_t>(i)];
   go.keep_going = [this] { return KeepGoing(); };

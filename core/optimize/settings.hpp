@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/analysis/transfer_function_fit.hpp"
 #include "core/design/design.hpp"
 
 namespace rotorhq {
@@ -38,6 +39,8 @@ struct OptimizerSettings {
   /// differences of their own functions (linearizations only).
   GradientMethod roll_quickness_gradient = GradientMethod::kTf3;
   GradientMethod pitch_quickness_gradient = GradientMethod::kTf3;
+  /// Eq. (7) weighting of the tf3 / tf21 / tf31 fits (core/analysis/transfer_function_fit.hpp).
+  FitWeighting fit_weighting = FitWeighting::kPerPoint;
   int max_iterations = 40;
   /// Move limit per iteration as a fraction of each variable's current value (the paper's 40 %);
   /// disabled when `use_move_limits` is false (the side constraints still hold).

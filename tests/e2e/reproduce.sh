@@ -127,6 +127,16 @@ check_csv "$OUT/fig2.csv" 36 \
   "step_pct,x_value,exact_dg_dX,approx_dg_dX,exact_X_dg_dX,approx_X_dg_dX,relative_difference,sign_agree" \
   "exact_dg_dX,approx_dg_dX,relative_difference,sign_agree"
 for f in fig2a fig2b; do check_svg "$OUT/$f.svg"; grep -q "within +-50 %" "$OUT/$f.svg" || fail "$f.svg has no sectors"; done
+grep -q "Eq. (7) weighting of the fits" "$TMP/out" || fail "fig2 does not compare the fit weightings"
+grep -q "^    per-point (this run)" "$TMP/out" || fail "fig2 does not mark the default weighting as this run's"
+grep -q "^    frequency-integral " "$TMP/out" || fail "fig2 does not show the frequency-integral weighting"
+# The other weighting as this run's: the same table, the CSV's tf fits differ.
+ok fig2-integral "$BIN" reproduce fig2 --quick --fit-weighting frequency-integral --force --out "$TMP/integral"
+grep -q "fits weighted frequency-integral" "$TMP/out" || fail "fig2 --fit-weighting does not say which weighting it used"
+grep -q "^    frequency-integral (this run)" "$TMP/out" || fail "fig2 --fit-weighting does not mark its weighting"
+[ "$(grep ',tf31,' "$OUT/fig2.csv" | head -1)" != "$(grep ',tf31,' "$TMP/integral/fig2.csv" | head -1)" ] ||
+  fail "fig2 --fit-weighting frequency-integral gives the same tf31 values as per-point"
+usage_error bad-weighting "unknown fit weighting 'log'" "$BIN" reproduce fig2 --fit-weighting log --out "$TMP/w"
 
 # --- taylor (quick: the default design, three change sizes) ---------------------------------------------
 ok taylor "$BIN" reproduce taylor --quick --out "$OUT"

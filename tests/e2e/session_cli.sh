@@ -167,5 +167,23 @@ out=$("$exe" session validate --session "$tmp/unknown.json" 2>&1); code=$?
 case "$out" in *'warning:'*'aircraft.rotor.radius (line 10:35): unknown key "radius" ignored (did you mean "radius_m"?)'*) ;;
   *) fail "unknown key warning: $out" ;; esac
 
+# The session's fit weighting reaches the tf fits; --fit-weighting overrides it for one run.
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); d["optimizer"]["fit_weighting"]="frequency-integral"; json.dump(d, open("fi.json","w"), indent=2)' "$good"
+weighting_of() { python3 -c 'import json,sys; print(json.load(sys.stdin).get("fit_weighting"))'; }
+w=$("$exe" gradient --method tf3 --session "$tmp/fi.json" --json 2>/dev/null | weighting_of)
+[ "$w" = "frequency-integral" ] || fail "gradient --session fi.json used fit weighting '$w'"
+w=$("$exe" gradient --method tf3 --session "$tmp/fi.json" --fit-weighting per-point --json 2>/dev/null | weighting_of)
+[ "$w" = "per-point" ] || fail "gradient --fit-weighting per-point used '$w'"
+out=$("$exe" session show --session "$tmp/fi.json" 2>&1)
+case "$out" in *"fits weighted frequency-integral"*) ;; *) fail "session show does not show the fit weighting: $out" ;; esac
+before=$(sha256sum fi.json)
+out=$("$exe" gradient --method tf3 --session "$tmp/fi.json" --fit-weighting log 2>&1); code=$?
+[ "$code" = 2 ] || fail "bad --fit-weighting: exit $code, expected 2: $out"
+[ "$out" = "rotorhq: unknown fit weighting 'log'; use per-point or frequency-integral." ] || fail "bad --fit-weighting: $out"
+[ "$(sha256sum fi.json)" = "$before" ] || fail "bad --fit-weighting changed the session file"
+sed 's/"fit_weighting": "frequency-integral"/"fit_weighting": "log"/' fi.json > badw.json
+refused "bad fit_weighting in the file" "$tmp/badw.json" 'optimizer.fit_weighting' \
+  "$exe" gradient --method tf3 --session "$tmp/badw.json"
+
 if [ "$failures" -gt 0 ]; then echo "$failures failure(s)"; exit 1; fi
 echo "all session CLI checks passed"

@@ -417,6 +417,22 @@ TEST_F(BadSession, FrozenSetAndNamedChoices) {
                                        "\"roll_quickness_gradient\": \"tf4\"");
   ExpectRefused(gradient, {"optimizer.roll_quickness_gradient", "unknown gradient method \"tf4\"",
                            "full, full-central, tf3"});
+  const std::string weighting = Replace(GoodText(), "\"fit_weighting\": \"per-point\"",
+                                        "\"fit_weighting\": \"log\"");
+  ExpectRefused(weighting, {"optimizer.fit_weighting", "unknown fit weighting \"log\"",
+                            "per-point, frequency-integral"});
+}
+
+// Sessions written before fit_weighting existed load with the default weighting.
+TEST_F(BadSession, MissingFitWeightingIsTheDefault) {
+  testing::WriteFile(path_, Edited([](auto& j) { j["optimizer"].erase("fit_weighting"); }));
+  const LoadedSession s = LoadSession(path_);
+  EXPECT_TRUE(s.warnings.empty());
+  EXPECT_EQ(s.session.optimizer.fit_weighting, FitWeighting::kPerPoint);
+  // Saved again, the key is written.
+  const std::string saved = dir_ / "saved.json";
+  SaveSession(s.session, saved);
+  EXPECT_EQ(testing::ReadFile(saved), GoodText());
 }
 
 TEST_F(BadSession, BadHistoryRecord) {

@@ -312,6 +312,9 @@ inline const std::vector<Mutator>& Mutators() {
       s.optimizer.pitch_quickness_gradient =
           static_cast<GradientMethod>(UniformInt(g, 0, kNumGradientMethods - 1));
     });
+    add("optimizer.fit_weighting", [](Session& s, Rng& g) {
+      s.optimizer.fit_weighting = Coin(g) ? FitWeighting::kPerPoint : FitWeighting::kFrequencyIntegral;
+    });
     add("optimizer.max_iterations",
         [](Session& s, Rng& g) { s.optimizer.max_iterations = UniformInt(g, 0, 10000); });
     add("optimizer.use_move_limits",

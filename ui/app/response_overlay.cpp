@@ -98,8 +98,8 @@ class LowOrderOverlay final : public ResponseOverlay {
     if (roll_full || pitch_full) linear = linearized_.Compute(problem, ev, settings);
     ModelResponses out;
     out.label = roll_m == pitch_m ? LabelOf(roll_m) : "low-order models";
-    out.roll = roll_full ? Linear(linear, true) : Run(problem, ev, roll_m, kRollQuickness);
-    out.pitch = pitch_full ? Linear(linear, false) : Run(problem, ev, pitch_m, kPitchQuickness);
+    out.roll = roll_full ? Linear(linear, true) : Run(problem, ev, roll_m, kRollQuickness, settings.fit_weighting);
+    out.pitch = pitch_full ? Linear(linear, false) : Run(problem, ev, pitch_m, kPitchQuickness, settings.fit_weighting);
     return out;
   }
 
@@ -119,7 +119,7 @@ class LowOrderOverlay final : public ResponseOverlay {
   }
 
   static ManeuverResponse Run(const Problem& problem, const Evaluation& ev, GradientMethod method,
-                              int constraint) {
+                              int constraint, FitWeighting weighting) {
     ManeuverResponse out;
     out.label = LabelOf(method);
     const QuicknessLeg leg = LegOf(constraint);
@@ -133,8 +133,9 @@ class LowOrderOverlay final : public ResponseOverlay {
       if (IsTransferFunction(method)) {
         // The very fit the gradient differences (LowOrderChartPoint), simulated here for its
         // curves.
-        const LowOrderPoint lp =
-            LowOrderChartPoint(cl, method, leg, problem, GradientOptions{}, std::nullopt);
+        GradientOptions go;
+        go.fit.weighting = weighting;
+        const LowOrderPoint lp = LowOrderChartPoint(cl, method, leg, problem, go, std::nullopt);
         if (!lp.transfer_function) {
           out.note = lp.message.empty() ? "no transfer-function fit" : lp.message;
           return out;

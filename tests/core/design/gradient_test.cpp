@@ -166,6 +166,32 @@ TEST_F(GradientAtDefault, ThreePoleOneZeroGradientMatchesTheFullModelForX1AndX5)
   }
 }
 
+// Away from the default design: the third accepted iterate of the full-gradient optimization (values
+// rounded; a softer lag spring and slower command models). There the per-point weighting's tf31 k_p
+// component is 54 % low (README, Fig. 2); the frequency-integral weighting keeps X1 and X5 within
+// the 50 %.
+TEST(Gradient, FrequencyIntegralTf31GradientOfX1AndX5IsWithinHalfAwayFromTheDefault) {
+  Design d;
+  // In DesignVariable order: k_p, k_q, k_theta, k_r, a1, a3, k_beta, k_zeta, R.
+  d.values = {-0.094658, 0.266981, 0.296427, -0.100120, 4.475, 3.124826, 67929.95, 97317.31, 0.806806};
+  const Evaluation ev = Evaluate(B().problem, d);
+  ASSERT_TRUE(ev.roll_quickness.defined);
+  GradientOptions o;
+  o.fit.weighting = FitWeighting::kFrequencyIntegral;
+  for (int v = 0; v < kNumDesignVariables; ++v) o.skip[static_cast<std::size_t>(v)] = v != kGainRoll && v != kRollPole;
+  PerturbationSet set(B().problem, ev, o);
+  const QuicknessGradient f = QuicknessConstraintGradient(set, kRollQuickness, GradientMethod::kFull);
+  const QuicknessGradient a = QuicknessConstraintGradient(set, kRollQuickness, GradientMethod::kTf31);
+  ASSERT_TRUE(f.ok && a.ok) << f.message << a.message;
+  ASSERT_EQ(f.components.size(), 2u);
+  ASSERT_EQ(a.components.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const double full = f.components[k].value, approx = a.components[k].value;
+    EXPECT_EQ(full > 0, approx > 0) << k;
+    EXPECT_LT(std::abs(approx - full), 0.5 * std::abs(full)) << k << ": full " << full << ", tf31 " << approx;
+  }
+}
+
 TEST_F(GradientAtDefault, UnstableCondensedModelIsAReportedFailure) {
   const QuicknessGradient g = Get(GradientMethod::kSs14);
   // In this model the 14-state condensation (lag and inflow condensed, flap kept) is unstable: the method
