@@ -67,7 +67,9 @@ static_assert(
     sizeof(ProblemSettings) ==
         sizeof(ManeuverSettings) + sizeof(ObjectiveSettings) + sizeof(ConstraintSettings),
     "ProblemSettings changed: update the problem reader and writer in sessions/session.cpp");
-// Four enums and max_iterations; use_move_limits padded to 4; four doubles; frozen padded to 16.
+// Four enums and max_iterations; use_move_limits padded to 4; four doubles; frozen padded to 16. The
+// fourth enum (fit_weighting) went into padding, so this size did not change when it was added: the
+// size is a hint, the round-trip test's list of mutators (tests/sessions/session_random.hpp) the check.
 static_assert(sizeof(OptimizerSettings) ==
                   5 * sizeof(int) + sizeof(int) + 4 * sizeof(double) + 16,
               "OptimizerSettings changed: update kOptimizerFields in sessions/session.cpp and the "
@@ -602,7 +604,7 @@ OptimizerSettings ReadOptimizer(const Reader& r, const Pointer& p) {
     if (const auto w = ParseFitWeighting(name)) {
       s.fit_weighting = *w;
     } else {
-      r.Fail(wp, fmt::format("unknown fit weighting \"{}\" (expected one of: per-point, frequency-integral)", name));
+      r.Fail(wp, fmt::format("unknown fit weighting \"{}\" (expected one of: {})", name, FitWeightingChoices()));
     }
   }
   ReadFields(r, p, s, kOptimizerFields);

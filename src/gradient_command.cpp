@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "core/design/gradient.hpp"
+#include "core/optimize/optimizer.hpp"
 #include "src/case.hpp"
 #include "src/cli_common.hpp"
 #include "src/problem_options.hpp"
@@ -29,7 +30,7 @@ int ParseConstraintName(const std::string& text) {
 
 FitWeighting ParseFitWeightingOrThrow(const std::string& text) {
   if (auto w = ParseFitWeighting(text)) return *w;
-  throw UsageError(fmt::format("unknown fit weighting '{}'; use per-point or frequency-integral.", text));
+  throw UsageError(fmt::format("unknown fit weighting '{}'; use {}.", text, FitWeightingChoices(" or ")));
 }
 
 GradientMethod ParseMethodOrThrow(const std::string& text) {
@@ -78,7 +79,7 @@ namespace {
 struct GradientCommandOptions {
   std::string method = "full";
   std::string constraint = "roll quickness";
-  double relative_step = 1e-3;
+  std::optional<double> relative_step;
   std::optional<std::string> fit_weighting;
   bool json = false;
   std::string session;
@@ -87,7 +88,9 @@ struct GradientCommandOptions {
 int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
   const GradientMethod method = ParseMethodOrThrow(o.method);
   const int constraint = ParseConstraintName(o.constraint);
-  if (!(o.relative_step > 1e-7 && o.relative_step <= 0.1)) throw UsageError("--step must be in (1e-7, 0.1] (a fraction of |X_i|).");
+  if (o.relative_step && !(*o.relative_step > 1e-7 && *o.relative_step <= 0.1)) {
+    throw UsageError("--step must be in (1e-7, 0.1] (a fraction of |X_i|).");
+  }
   const std::optional<FitWeighting> weighting =
       o.fit_weighting ? std::optional(ParseFitWeightingOrThrow(*o.fit_weighting)) : std::nullopt;
   const Case c = LoadCaseForCommand(o.session);
@@ -97,9 +100,10 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
     fmt::print(stderr, "rotorhq: the baseline evaluation failed: {}\n", base.message);
     return kExitNumerical;
   }
-  GradientOptions go;
-  go.relative_step = o.relative_step;
-  go.fit.weighting = weighting.value_or(c.session.optimizer.fit_weighting);
+  // The session's step, floor, fit weighting and bounds (as the optimizer would use them), flags first.
+  GradientOptions go = MakeGradientOptions(c.session.optimizer, c.session.bounds);
+  if (o.relative_step) go.relative_step = *o.relative_step;
+  if (weighting) go.fit.weighting = *weighting;
   PerturbationSet set(p, base, go);
   if (KindOf(constraint) != ConstraintKind::kQuickness) {
     std::string message;
@@ -134,22 +138,20 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
   const QuicknessGradient g = QuicknessConstraintGradient(set, constraint, method);
   if (o.json) {
     Json j = QuicknessGradientToJson(g, c.design());
-    if (g.low_order_point && g.method != GradientMethod::kSs4 && g.method != GradientMethod::kSs10 &&
-        g.method != GradientMethod::kSs14) {
-      j["fit_weighting"] = std::string(ToString(go.fit.weighting));
-    }
+    if (IsTransferFunctionFit(g.method)) j["fit_weighting"] = std::string(ToString(go.fit.weighting));
+    j["relative_step"] = go.relative_step;
     j["case"] = c.label;
     fmt::print("{}\n", j.dump(2));
     return g.ok ? kExitOk : kExitNumerical;
   }
   fmt::print("Gradient of the {} constraint by {} ({}), {} at {:.2g} % steps\n",
              ConstraintNames()[static_cast<std::size_t>(constraint)], ToString(method), Describe(method), c.label,
-             100 * o.relative_step);
+             100 * go.relative_step);
   fmt::print("  baseline g = {:+.5f}; chart point ({:.3f} deg, {:.4f} 1/s); Eq. (4) terms dg/dx = {:+.4f} 1/rad, "
              "dg/dy = {:+.4f} s (foot on the {})\n",
              g.g, g.point.x * kDeg, g.point.y, g.geometry.dg_dx, g.geometry.dg_dy, hq::ToString(g.geometry.element));
   if (g.low_order_point) {
-    const bool fit = g.method == GradientMethod::kTf3 || g.method == GradientMethod::kTf21 || g.method == GradientMethod::kTf31;
+    const bool fit = IsTransferFunctionFit(g.method);
     fmt::print("  low-order baseline point ({:.3f} deg, {:.4f} 1/s), {:.2f} ms; {}{}\n", g.low_order_point->x * kDeg,
                g.low_order_point->y, g.baseline_seconds * 1e3, g.low_order_description,
                fit ? fmt::format("; fit weighting {}", ToString(go.fit.weighting)) : "");
@@ -179,7 +181,7 @@ void RegisterGradientCommand(CLI::App& app, Runner& selected) {
   auto* cmd = app.add_subcommand("gradient", "Gradient of a constraint by one method (full, full-central, tf3, tf21, tf31, ss4, ss10, ss14)");
   cmd->add_option("--method", o->method, "gradient method")->capture_default_str();
   cmd->add_option("--constraint", o->constraint, "constraint name, e.g. 'roll quickness' or pitch-quickness")->capture_default_str();
-  cmd->add_option("--step", o->relative_step, "finite-difference step as a fraction of |X_i|")->capture_default_str();
+  cmd->add_option("--step", o->relative_step, "finite-difference step as a fraction of |X_i| (default: the session's; 0.001)");
   cmd->add_option("--fit-weighting", o->fit_weighting,
                   "Eq. (7) weighting of the tf3/tf21/tf31 fits: per-point or frequency-integral (default: the session's; per-point)");
   cmd->add_flag("--json", o->json, "machine-readable output");

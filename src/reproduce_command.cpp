@@ -632,9 +632,14 @@ void Fig2(Context& ctx) {
     }
   }
 
-  Csv csv({"design", "step_pct", "variable", "method", "x_value", "exact_dg_dX", "approx_dg_dX",
+  Csv csv({"design", "step_pct", "variable", "method", "fit_weighting", "x_value", "exact_dg_dX", "approx_dg_dX",
            "exact_X_dg_dX", "approx_X_dg_dX", "relative_difference", "sign_agree", "ok", "note"});
-  for (const Item& it : items) {
+  // This run's weighting first, then the other one's tf fits (0.1 % steps).
+  std::vector<std::pair<const Item*, FitWeighting>> rows;
+  for (const Item& it : items) rows.push_back({&it, ctx.weighting});
+  for (const Item& it : other_items) rows.push_back({&it, other});
+  for (const auto& [row, weighting] : rows) {
+    const Item& it = *row;
     const bool ok = it.exact_ok && it.approx_ok;
     std::string rel, sign;
     if (ok && it.exact != 0) {
@@ -642,7 +647,8 @@ void Fig2(Context& ctx) {
       sign = Bool((it.approx > 0) == (it.exact > 0));
     }
     csv.Add({std::to_string(it.design), Pct(it.step), std::string(VarName(it.variable)),
-             std::string(ToString(it.method)), Num(it.x), it.exact_ok ? Num(it.exact) : "",
+             std::string(ToString(it.method)), IsTransferFunctionFit(it.method) ? std::string(ToString(weighting)) : "",
+             Num(it.x), it.exact_ok ? Num(it.exact) : "",
              ok ? Num(it.approx) : "", it.exact_ok ? Num(it.x * it.exact) : "",
              ok ? Num(it.x * it.approx) : "", rel, sign, Bool(ok), it.note});
   }
@@ -823,9 +829,12 @@ void Fig2(Context& ctx) {
       const QuicknessGradient exact = QuicknessConstraintGradient(full_set, kRollQuickness, GradientMethod::kFull);
       ctx.Print("    start design, all 9 components of tf31 against full (components of at least 10 % of the largest):\n");
       for (FitWeighting w : {FitWeighting::kPerPoint, FitWeighting::kFrequencyIntegral}) {
+        // The set of this run's weighting already holds the perturbed linearizations.
         GradientOptions gw = go;
         gw.fit.weighting = w;
-        PerturbationSet set(ctx.problem, ev0, gw);
+        std::optional<PerturbationSet> other_set;
+        if (w != ctx.weighting) other_set.emplace(ctx.problem, ev0, gw);
+        PerturbationSet& set = other_set ? *other_set : full_set;
         const QuicknessGradient approx = QuicknessConstraintGradient(set, kRollQuickness, GradientMethod::kTf31);
         if (!exact.ok || !approx.ok) {
           ctx.Print("    {:<20} failed: {}\n", ToString(w), exact.ok ? approx.message : exact.message);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -356,11 +357,22 @@ std::string_view ToString(FitWeighting weighting) {
   return weighting == FitWeighting::kFrequencyIntegral ? "frequency-integral" : "per-point";
 }
 
+constexpr std::array<FitWeighting, 2> kFitWeightings = {FitWeighting::kPerPoint, FitWeighting::kFrequencyIntegral};
+
 std::optional<FitWeighting> ParseFitWeighting(std::string_view name) {
-  for (FitWeighting w : {FitWeighting::kPerPoint, FitWeighting::kFrequencyIntegral}) {
+  for (FitWeighting w : kFitWeightings) {
     if (name == ToString(w)) return w;
   }
   return std::nullopt;
+}
+
+std::string FitWeightingChoices(std::string_view last_separator) {
+  std::string out;
+  for (std::size_t i = 0; i < kFitWeightings.size(); ++i) {
+    if (i > 0) out += i + 1 == kFitWeightings.size() ? last_separator : std::string_view(", ");
+    out += ToString(kFitWeightings[i]);
+  }
+  return out;
 }
 
 std::string_view ToString(FitStatus status) {

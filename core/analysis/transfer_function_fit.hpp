@@ -17,8 +17,8 @@
 ///         log-spaced grids the gradients use every decade weighs alike;
 ///   q_k = dw_k / (w_last - w_first) for FitWeighting::kFrequencyIntegral, dw_k the trapezoidal
 ///         width of point k: Eq. (7) becomes the quadrature of an integral over frequency, epsilon
-///         the b-weighted mean square relative error, and the fit no longer depends on the number or
-///         spacing of the points (3-10 rad/s then weighs about ten times 0.3-1 rad/s).
+///         the b-weighted mean square relative error, and the fit converges as the grid is refined
+///         whatever its spacing (3-10 rad/s then weighs about ten times 0.3-1 rad/s).
 /// Dividing by |G|^2 makes Eq. (7) a relative error: for small errors each point contributes about
 /// b * [(ln |G_L/G|)^2 + (arg G_L/G)^2], i.e. magnitude in nepers and phase in radians weigh
 /// equally, so the many decades of gain across the band do not let the low-frequency points
@@ -82,6 +82,8 @@ enum class FitWeighting {
 /// "per-point", "frequency-integral".
 std::string_view ToString(FitWeighting weighting);
 std::optional<FitWeighting> ParseFitWeighting(std::string_view name);
+/// The names for messages: "per-point, frequency-integral" (last_separator ", "), or with " or ".
+std::string FitWeightingChoices(std::string_view last_separator = ", ");
 
 /// Options of FitTransferFunction, with documented defaults (the paper's band and emphasis).
 struct TransferFunctionFitOptions {

@@ -242,7 +242,7 @@ LowOrderPoint LowOrderChartPoint(const LinearModel& cl, GradientMethod method, c
   LinearModel reduced;
   int input = leg.input;
   try {
-    if (method == GradientMethod::kTf3 || method == GradientMethod::kTf21 || method == GradientMethod::kTf31) {
+    if (IsTransferFunctionFit(method)) {
       const FrequencyResponseEvaluator ev(ReachableFrom(cl, leg.input, leg.attitude), 0, 0);
       // The fit works on the complex values; no phase-unwrapping refinement is needed.
       PhaseUnwrapOptions unwrap;

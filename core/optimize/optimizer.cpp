@@ -157,9 +157,7 @@ IterationRecord Optimizer::MakeRecord(const Evaluation& ev, const std::string& k
     mv = std::max(mv, c.value);
   }
   r.max_violation = mv;
-  r.gradient_method = ToString(settings_.roll_quickness_gradient) == ToString(settings_.pitch_quickness_gradient)
-                          ? std::string(ToString(settings_.roll_quickness_gradient))
-                          : fmt::format("{}/{}", ToString(settings_.roll_quickness_gradient), ToString(settings_.pitch_quickness_gradient));
+  r.gradient_method = GradientMethodLabel(settings_);
   r.function_evaluations = summary_.function_evaluations;
   r.gradient_evaluations = summary_.gradient_evaluations;
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
@@ -182,12 +180,17 @@ void Optimizer::Finish(OptimizerStatus status, std::string message) {
   summary_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
 }
 
-bool Optimizer::ComputeGradient() {
+GradientOptions MakeGradientOptions(const OptimizerSettings& settings, const DesignBounds& bounds) {
   GradientOptions go;
-  go.relative_step = settings_.relative_step;
-  go.step_floor_fraction = settings_.step_floor_fraction;
-  go.fit.weighting = settings_.fit_weighting;
-  go.bounds = bounds_;
+  go.relative_step = settings.relative_step;
+  go.step_floor_fraction = settings.step_floor_fraction;
+  go.fit.weighting = settings.fit_weighting;
+  go.bounds = bounds;
+  return go;
+}
+
+bool Optimizer::ComputeGradient() {
+  GradientOptions go = MakeGradientOptions(settings_, bounds_);
   for (int i = 0; i < kNumDesignVariables; ++i) go.skip[static_cast<std::size_t>(i)] = settings_.frozen[static_cast<std::size_t>(i)];
   go.keep_going = [this] { return KeepGoing(); };
   PerturbationSet set(problem_, *current_, go);

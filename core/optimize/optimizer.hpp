@@ -70,6 +70,10 @@ struct OptimizerSummary {
 
 /// The optimizer: holds the solver state between iterations, so a run can be stepped, paused and
 /// resumed without loss. Not thread-safe except RequestCancel(); see OptimizationWorker for threads.
+/// The gradient options the optimizer uses for `settings` within `bounds`: finite-difference step and
+/// floor, fit weighting, bounds (frozen variables, progress and cancellation are the caller's).
+GradientOptions MakeGradientOptions(const OptimizerSettings& settings, const DesignBounds& bounds);
+
 class Optimizer {
  public:
   /// Evaluates the start (record k = 0). Throws std::invalid_argument for invalid settings or a start

@@ -26,6 +26,8 @@ std::string_view ToString(GradientMethod method);
 std::optional<GradientMethod> ParseGradientMethod(std::string_view name);
 /// Human description, e.g. "three poles and one zero, Eq. (5)".
 std::string_view Describe(GradientMethod method);
+/// True for the transfer-function fits (tf3, tf21, tf31), whose Eq. (7) weighting applies.
+bool IsTransferFunctionFit(GradientMethod method);
 
 /// NLopt algorithm used for the approximate subproblem of each iteration (see optimizer.hpp).
 enum class Algorithm { kSlsqp, kCcsa, kCobyla };
@@ -57,6 +59,11 @@ struct OptimizerSettings {
   std::array<bool, kNumDesignVariables> frozen{};
   void Validate() const;
 };
+
+/// The quickness gradient methods of `settings` as recorded in the history: "tf3", or "tf3/tf21" when
+/// roll and pitch differ, with " frequency-integral" appended when a fit uses that weighting (the
+/// default per-point weighting is not written, so earlier records read the same).
+std::string GradientMethodLabel(const OptimizerSettings& settings);
 
 /// One entry of the optimization history. An "iteration" is one accepted design: the optimizer solved
 /// the approximate subproblem at the previous accepted design, evaluated the candidate with the full

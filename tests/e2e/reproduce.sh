@@ -123,7 +123,7 @@ grep -q "Level 1 boundary" "$OUT/fig3.svg" || fail "fig3.svg has no Level 1 boun
 ok fig2 "$BIN" reproduce fig2 --quick --out "$OUT"
 grep -q "signs agree" "$TMP/out" || fail "fig2 prints no summary"
 check_csv "$OUT/fig2.csv" 36 \
-  "design,step_pct,variable,method,x_value,exact_dg_dX,approx_dg_dX,exact_X_dg_dX,approx_X_dg_dX,relative_difference,sign_agree,ok,note" \
+  "design,step_pct,variable,method,fit_weighting,x_value,exact_dg_dX,approx_dg_dX,exact_X_dg_dX,approx_X_dg_dX,relative_difference,sign_agree,ok,note" \
   "step_pct,x_value,exact_dg_dX,approx_dg_dX,exact_X_dg_dX,approx_X_dg_dX,relative_difference,sign_agree" \
   "exact_dg_dX,approx_dg_dX,relative_difference,sign_agree"
 for f in fig2a fig2b; do check_svg "$OUT/$f.svg"; grep -q "within +-50 %" "$OUT/$f.svg" || fail "$f.svg has no sectors"; done

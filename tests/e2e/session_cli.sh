@@ -174,6 +174,18 @@ w=$("$exe" gradient --method tf3 --session "$tmp/fi.json" --json 2>/dev/null | w
 [ "$w" = "frequency-integral" ] || fail "gradient --session fi.json used fit weighting '$w'"
 w=$("$exe" gradient --method tf3 --session "$tmp/fi.json" --fit-weighting per-point --json 2>/dev/null | weighting_of)
 [ "$w" = "per-point" ] || fail "gradient --fit-weighting per-point used '$w'"
+# ... and the fits themselves change with it (not only the label), in `gradient` and in the optimizer.
+eps_of() { python3 -c 'import json,sys; print(json.load(sys.stdin)["components"][0]["fit"]["epsilon"])'; }
+e_fi=$("$exe" gradient --method tf31 --session "$tmp/fi.json" --json 2>/dev/null | eps_of)
+e_pp=$("$exe" gradient --method tf31 --session "$tmp/fi.json" --fit-weighting per-point --json 2>/dev/null | eps_of)
+python3 -c 'import sys; a,b=float(sys.argv[1]),float(sys.argv[2]); sys.exit(0 if a>0 and b>10*a else 1)' "$e_fi" "$e_pp" ||
+  fail "tf31 fit epsilon: frequency-integral $e_fi, per-point $e_pp (expected per-point > 10x)"
+design_of() { python3 -c 'import json,sys; d=json.load(sys.stdin); print(d["iterations"][-1]["gradient_method"], d["final_design"]["k_p"], d["final_design"]["a1"])'; }
+o_fi=$("$exe" optimize --session "$tmp/fi.json" --no-save --gradients tf31 --max-iter 2 --json --quiet 2>/dev/null | design_of)
+o_pp=$("$exe" optimize --session "$tmp/fi.json" --no-save --gradients tf31 --fit-weighting per-point --max-iter 2 --json --quiet 2>/dev/null | design_of)
+case "$o_fi" in "tf31 frequency-integral "*) ;; *) fail "optimize with the session's frequency-integral weighting records '$o_fi'" ;; esac
+case "$o_pp" in "tf31 "[-0-9]*) ;; *) fail "optimize --fit-weighting per-point records '$o_pp'" ;; esac
+[ "${o_fi#tf31 frequency-integral }" != "${o_pp#tf31 }" ] || fail "optimize ends at the same design with both weightings: $o_fi"
 out=$("$exe" session show --session "$tmp/fi.json" 2>&1)
 case "$out" in *"fits weighted frequency-integral"*) ;; *) fail "session show does not show the fit weighting: $out" ;; esac
 before=$(sha256sum fi.json)

@@ -215,8 +215,7 @@ Snapshot Controller::MakeSnapshot(const DisplayCaps& display, int tick) const {
   o.pitch_gradient = std::string(ToString(st.pitch_quickness_gradient));
   o.gradient_description = std::string(rotorhq::Describe(st.roll_quickness_gradient));
   if (st.fit_weighting != FitWeighting::kPerPoint &&
-      (st.roll_quickness_gradient == GradientMethod::kTf3 || st.roll_quickness_gradient == GradientMethod::kTf21 ||
-       st.roll_quickness_gradient == GradientMethod::kTf31)) {
+      (IsTransferFunctionFit(st.roll_quickness_gradient) || IsTransferFunctionFit(st.pitch_quickness_gradient))) {
     o.gradient_description += fmt::format(", fits weighted {}", ToString(st.fit_weighting));
   }
   o.max_iterations = st.max_iterations;

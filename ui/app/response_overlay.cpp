@@ -56,10 +56,6 @@ class LinearizedOverlay final : public ResponseOverlay {
   }
 };
 
-bool IsTransferFunction(GradientMethod m) {
-  return m == GradientMethod::kTf3 || m == GradientMethod::kTf21 || m == GradientMethod::kTf31;
-}
-
 // Samples of the manoeuvre's input at dt over the manoeuvre's duration, on input `column` of
 // `columns`.
 Eigen::MatrixXd InputSamples(const ManeuverSettings& ms, int axis, int columns, int column,
@@ -106,7 +102,7 @@ class LowOrderOverlay final : public ResponseOverlay {
  private:
   static std::string LabelOf(GradientMethod m) {
     if (m == GradientMethod::kFull || m == GradientMethod::kFullCentral) return "linear 34-state";
-    return IsTransferFunction(m) ? fmt::format("{} fit", ToString(m))
+    return IsTransferFunctionFit(m) ? fmt::format("{} fit", ToString(m))
                                  : fmt::format("{} condensed", ToString(m));
   }
 
@@ -130,7 +126,7 @@ class LowOrderOverlay final : public ResponseOverlay {
       LinearModel reduced;
       int input = 0;
       int swash_row = -1;
-      if (IsTransferFunction(method)) {
+      if (IsTransferFunctionFit(method)) {
         // The very fit the gradient differences (LowOrderChartPoint), simulated here for its
         // curves.
         GradientOptions go;

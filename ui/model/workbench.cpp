@@ -45,7 +45,7 @@ IterationRecord RecordOf(const Evaluation& ev, int k, const OptimizerSettings& s
     r.constraints.push_back(c.value);
     r.max_violation = std::max(r.max_violation, c.value);
   }
-  r.gradient_method = std::string(ToString(settings.roll_quickness_gradient));
+  r.gradient_method = GradientMethodLabel(settings);
   r.wall_time_s = ev.seconds;
   r.note = "evaluated in the workbench";
   return r;
