@@ -191,7 +191,7 @@ int RunOptimize(const OptimizeOptions& o, const ProblemOptions& po) {
     if (!recorder.error().empty()) opt.RequestCancel();
   });
   if (!o.json && !o.quiet) {
-    const bool fit = IsTransferFunctionFit(s.roll_quickness_gradient) || IsTransferFunctionFit(s.pitch_quickness_gradient);
+    const bool fit = UsesTransferFunctionFits(s);
     fmt::print("Optimizing {} with {} subproblems and {} quickness gradients{} (move limit {}), at most {} iterations\n",
                c.label, ToString(s.algorithm), ToString(s.roll_quickness_gradient),
                fit ? fmt::format(" (fits weighted {})", ToString(s.fit_weighting)) : "",

@@ -223,11 +223,9 @@ class Context {
   const Problem problem;
   const FitWeighting weighting;  ///< Eq. (7) weighting of every tf fit made here
 
-  /// Gradient options with this run's fit weighting.
+  /// The gradient options of this run's optimizations (step, floor, fit weighting, default bounds).
   GradientOptions MakeGradientOptions() const {
-    GradientOptions go;
-    go.fit.weighting = weighting;
-    return go;
+    return rotorhq::MakeGradientOptions(SettingsFor(GradientMethod::kFull), DesignBounds::Default());
   }
   Json results = Json::object();
   std::vector<std::string> files;

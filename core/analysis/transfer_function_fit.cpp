@@ -266,9 +266,11 @@ std::string BuildProblem(const FrequencyResponse& data, TransferFunctionForm for
       return fmt::format("the frequencies must be strictly increasing, but {:.6g} rad/s follows {:.6g} rad/s", w,
                          pb.w.back());
     }
+    const double b = w <= opt.emphasis_max_rad_s ? 1.0 : opt.outside_emphasis_weight;
+    if (b <= 0.0) continue;  // adds nothing; left out, it leaves no empty Jacobian row
     pb.w.push_back(w);
     pb.g.push_back(g);
-    band.push_back(w <= opt.emphasis_max_rad_s ? 1.0 : opt.outside_emphasis_weight);
+    band.push_back(b);
   }
   // kFrequencyIntegral: Eq. (7) as the trapezoidal rule of an integral over frequency, divided by the
   // band's width, so that neither the grid's spacing nor its number of points changes what is fitted.
@@ -279,18 +281,6 @@ std::string BuildProblem(const FrequencyResponse& data, TransferFunctionForm for
     const double width = integral ? 0.5 * (pb.w[std::min(k + 1, n - 1)] - pb.w[k == 0 ? 0 : k - 1]) : 1.0;
     pb.sqrt_weight.push_back(std::sqrt(band[k] * width / span) / std::abs(pb.g[k]));
   }
-  // Points of zero weight add nothing; dropping them keeps the Jacobian free of empty rows.
-  std::size_t kept = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (pb.sqrt_weight[k] <= 0.0) continue;
-    pb.w[kept] = pb.w[k];
-    pb.g[kept] = pb.g[k];
-    pb.sqrt_weight[kept] = pb.sqrt_weight[k];
-    ++kept;
-  }
-  pb.w.resize(kept);
-  pb.g.resize(kept);
-  pb.sqrt_weight.resize(kept);
   if (static_cast<int>(pb.w.size()) < pb.layout.size) {
     return fmt::format(
         "only {} frequency point(s) lie in {}-{} rad/s, fewer than the {} parameters of the form",

@@ -45,13 +45,16 @@ bool IsTransferFunctionFit(GradientMethod m) {
   return m == GradientMethod::kTf3 || m == GradientMethod::kTf21 || m == GradientMethod::kTf31;
 }
 
+bool UsesTransferFunctionFits(const OptimizerSettings& s) {
+  return IsTransferFunctionFit(s.roll_quickness_gradient) || IsTransferFunctionFit(s.pitch_quickness_gradient);
+}
+
 std::string GradientMethodLabel(const OptimizerSettings& s) {
   std::string label(ToString(s.roll_quickness_gradient));
   if (s.pitch_quickness_gradient != s.roll_quickness_gradient) {
     label.append("/").append(ToString(s.pitch_quickness_gradient));
   }
-  if (s.fit_weighting != FitWeighting::kPerPoint &&
-      (IsTransferFunctionFit(s.roll_quickness_gradient) || IsTransferFunctionFit(s.pitch_quickness_gradient))) {
+  if (s.fit_weighting != FitWeighting::kPerPoint && UsesTransferFunctionFits(s)) {
     label.append(" ").append(ToString(s.fit_weighting));
   }
   return label;

@@ -60,6 +60,10 @@ struct OptimizerSettings {
   void Validate() const;
 };
 
+/// True when the roll or the pitch quickness gradient of `settings` is a transfer-function fit, so that
+/// its fit_weighting matters.
+bool UsesTransferFunctionFits(const OptimizerSettings& settings);
+
 /// The quickness gradient methods of `settings` as recorded in the history: "tf3", or "tf3/tf21" when
 /// roll and pitch differ, with " frequency-integral" appended when a fit uses that weighting (the
 /// default per-point weighting is not written, so earlier records read the same).

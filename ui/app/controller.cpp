@@ -214,8 +214,7 @@ Snapshot Controller::MakeSnapshot(const DisplayCaps& display, int tick) const {
   o.roll_gradient = std::string(ToString(st.roll_quickness_gradient));
   o.pitch_gradient = std::string(ToString(st.pitch_quickness_gradient));
   o.gradient_description = std::string(rotorhq::Describe(st.roll_quickness_gradient));
-  if (st.fit_weighting != FitWeighting::kPerPoint &&
-      (IsTransferFunctionFit(st.roll_quickness_gradient) || IsTransferFunctionFit(st.pitch_quickness_gradient))) {
+  if (st.fit_weighting != FitWeighting::kPerPoint && UsesTransferFunctionFits(st)) {
     o.gradient_description += fmt::format(", fits weighted {}", ToString(st.fit_weighting));
   }
   o.max_iterations = st.max_iterations;
