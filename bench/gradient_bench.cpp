@@ -34,15 +34,13 @@ const Setup& S() {
 void BM_ComponentFull(benchmark::State& state) {
   const auto& s = S();
   const ManeuverSettings& ms = s.problem.settings.maneuvers;
-  SimulationOptions so;
-  so.duration_s = ms.duration_s;
-  so.sample_rate_hz = ms.sample_rate_hz;
-  so.relative_tolerance = ms.relative_tolerance;
+  SimulationOptions so = ManeuverSimulationOptions(ms);
+  so.watch = QuicknessSignals(kLateral);
   for (auto _ : state) {
     const ModelParameters m = BuildModelParameters(s.problem.aircraft, s.perturbed);
     const TrimResult t = Trim(m);
     const SimulationResult r = SimulateNonlinear(m, t, {ManeuverInput(ms, kLateral)}, so, &s.base.linearization.closed_loop.A);
-    benchmark::DoNotOptimize(hq::ComputeQuickness(r.time_s, r.StateColumn(kPhi), r.StateColumn(kP), t.state[kPhi]));
+    benchmark::DoNotOptimize(hq::ComputeQuickness(r.extrema[0], r.extrema[1], t.state[kPhi]));
   }
 }
 BENCHMARK(BM_ComponentFull)->Unit(benchmark::kMillisecond);

@@ -45,7 +45,7 @@ static_assert(sizeof(FuselageParameters) == 7 * sizeof(double),
               "FuselageParameters changed: update kFuselageFields in sessions/session.cpp and the "
               "session tests");
 static_assert(
-    sizeof(FcsParameters) == 11 * sizeof(double),
+    sizeof(FcsParameters) == 18 * sizeof(double),
     "FcsParameters changed: update kFcsFields in sessions/session.cpp and the session tests");
 static_assert(
     sizeof(Environment) == 2 * sizeof(double),
@@ -129,6 +129,17 @@ const std::array<Field<FcsParameters>, 11> kFcsFields = {{
     {"pitch_sensitivity", &FcsParameters::pitch_sensitivity},
     {"yaw_sensitivity", &FcsParameters::yaw_sensitivity},
     {"collective_sensitivity", &FcsParameters::collective_sensitivity},
+}};
+
+// Optional: sessions written before the velocity compensation existed get the built-in values.
+const std::array<Field<FcsParameters>, 7> kFcsCompensationFields = {{
+    {"roll_u_per_m_s", &FcsParameters::roll_u_per_m_s},
+    {"roll_v_per_m_s", &FcsParameters::roll_v_per_m_s},
+    {"pitch_u_per_m_s", &FcsParameters::pitch_u_per_m_s},
+    {"pitch_v_per_m_s", &FcsParameters::pitch_v_per_m_s},
+    {"roll_theta1s_per_s2", &FcsParameters::roll_theta1s_per_s2},
+    {"pitch_theta1c_per_s2", &FcsParameters::pitch_theta1c_per_s2},
+    {"velocity_compensation_fraction", &FcsParameters::velocity_compensation_fraction},
 }};
 
 const std::array<Field<Environment>, 2> kEnvironmentFields = {{
@@ -494,13 +505,20 @@ Aircraft ReadAircraft(const Reader& r, const Pointer& p) {
   ReadFieldObject(r, p / "rotor", a.rotor, kRotorFields);
   ReadFieldObject(r, p / "tail_rotor", a.tail_rotor, kTailRotorFields);
   ReadFieldObject(r, p / "fuselage", a.fuselage, kFuselageFields);
-  ReadFieldObject(r, p / "fcs", a.fcs, kFcsFields);
+  r.Object(p / "fcs", KeysOf(kFcsFields), KeysOf(kFcsCompensationFields));
+  ReadFields(r, p / "fcs", a.fcs, kFcsFields);
+  for (const auto& f : kFcsCompensationFields) {
+    if (r.At(p / "fcs").contains(f.key)) {
+      ReadFields(r, p / "fcs", a.fcs, std::array<Field<FcsParameters>, 1>{f});
+    }
+  }
   ReadFieldObject(r, p / "environment", a.environment, kEnvironmentFields);
   std::vector<Reset<Aircraft>> resets;
   AddGroupResets(resets, p / "rotor", &Aircraft::rotor, kRotorFields);
   AddGroupResets(resets, p / "tail_rotor", &Aircraft::tail_rotor, kTailRotorFields);
   AddGroupResets(resets, p / "fuselage", &Aircraft::fuselage, kFuselageFields);
   AddGroupResets(resets, p / "fcs", &Aircraft::fcs, kFcsFields);
+  AddGroupResets(resets, p / "fcs", &Aircraft::fcs, kFcsCompensationFields);
   AddGroupResets(resets, p / "environment", &Aircraft::environment, kEnvironmentFields);
   resets.push_back(
       {p / "azimuth_samples", [](Aircraft& x) { x.azimuth_samples = Aircraft{}.azimuth_samples; }});
@@ -885,6 +903,7 @@ OrderedJson ToJson(const Session& s) {
   a["tail_rotor"] = FieldsToJson(s.aircraft.tail_rotor, kTailRotorFields);
   a["fuselage"] = FieldsToJson(s.aircraft.fuselage, kFuselageFields);
   a["fcs"] = FieldsToJson(s.aircraft.fcs, kFcsFields);
+  a["fcs"].update(FieldsToJson(s.aircraft.fcs, kFcsCompensationFields));
   a["environment"] = FieldsToJson(s.aircraft.environment, kEnvironmentFields);
   j["aircraft"] = std::move(a);
   j["design"] = DesignToJson(s.design);
@@ -1020,6 +1039,7 @@ bool operator==(const Session& a, const Session& b) {
                              SameFields(x.tail_rotor, y.tail_rotor, kTailRotorFields) &&
                              SameFields(x.fuselage, y.fuselage, kFuselageFields) &&
                              SameFields(x.fcs, y.fcs, kFcsFields) &&
+                             SameFields(x.fcs, y.fcs, kFcsCompensationFields) &&
                              SameFields(x.environment, y.environment, kEnvironmentFields);
   const bool same_problem =
       SameFields(a.problem.maneuvers, b.problem.maneuvers, kManeuverFields) &&

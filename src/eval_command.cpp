@@ -90,6 +90,19 @@ Json EvaluationToJson(const Problem& p, const Evaluation& ev) {
                           {"overshoot", q.overshoot}};
   };
   j["quickness"] = {{"roll", qk(ev.roll.quickness)}, {"pitch", qk(ev.pitch.quickness)}};
+  auto hold = [](const hq::AttitudeHoldResult& h) {
+    return Json{{"type", h.holds ? "ACAH" : "attitude command, not held"},
+                {"holds_attitude", h.holds},
+                {"t_reach_s", h.t_reach_s ? Json(*h.t_reach_s) : Json(nullptr)},
+                {"min_ratio", h.min_ratio},
+                {"max_ratio", h.max_ratio},
+                {"end_ratio", h.end_ratio},
+                {"margin", h.margin},
+                {"summary", h.summary}};
+  };
+  j["response_type"] = {{"roll", hold(ev.roll_hold)},
+                        {"pitch", hold(ev.pitch_hold)},
+                        {"yaw", {{"type", "rate command, heading hold"}}}};
   j["control_effort"] = {{"total_deg2_s", ev.control_effort},
                          {"roll_deg2_s", ev.roll.control_effort},
                          {"pitch_deg2_s", ev.pitch.control_effort}};
@@ -152,6 +165,9 @@ void PrintEvaluation(const Case& c, const Problem& p, const Evaluation& ev) {
              ev.roll.quickness.delta_pk_rad * kDeg, ev.roll.quickness.delta_min_rad * kDeg,
              ev.roll.quickness.rate_pk_rad_s * kDeg, ev.pitch.quickness.delta_pk_rad * kDeg,
              ev.pitch.quickness.delta_min_rad * kDeg, ev.pitch.quickness.rate_pk_rad_s * kDeg);
+  fmt::print("Response type: roll {} ({}); pitch {} ({}); yaw rate command with heading hold\n",
+             ev.roll_hold.holds ? "ACAH" : "NOT ACAH", ev.roll_hold.summary,
+             ev.pitch_hold.holds ? "ACAH" : "NOT ACAH", ev.pitch_hold.summary);
   fmt::print("Objective: control effort J = {:.4f} deg^2 s (roll {:.4f}, pitch {:.4f}); {}\n", ev.control_effort,
              ev.roll.control_effort, ev.pitch.control_effort,
              ev.feasible ? "feasible" : fmt::format("INFEASIBLE, sum of violations {:.4f}", ev.violation));

@@ -16,12 +16,18 @@
 namespace rotorhq::cli {
 
 int ParseConstraintName(const std::string& text) {
-  std::string t;
-  for (char ch : text) t += (ch == '-' || ch == '_') ? ' ' : static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  // Hyphens, underscores and case do not matter, on either side ("closed-loop stability",
+  // closed_loop_stability and "Closed loop stability" are the same constraint).
+  auto normal = [](std::string_view s) {
+    std::string t;
+    for (char ch : s) t += (ch == '-' || ch == '_') ? ' ' : static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    return t;
+  };
+  std::string t = normal(text);
   if (t == "roll") t = "roll quickness";
   if (t == "pitch") t = "pitch quickness";
   for (int i = 0; i < kNumConstraints; ++i) {
-    if (ConstraintNames()[static_cast<std::size_t>(i)] == t) return i;
+    if (normal(ConstraintNames()[static_cast<std::size_t>(i)]) == t) return i;
   }
   std::string known;
   for (auto n : ConstraintNames()) known += (known.empty() ? "" : ", ") + std::string(n);
@@ -117,7 +123,7 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
     Json j;
     j["method"] = "linearization";
     j["constraint"] = std::string(ConstraintNames()[static_cast<std::size_t>(constraint)]);
-    j["note"] = "bandwidth and stability constraints are differenced from the perturbed linearizations; --method applies to quickness constraints";
+    j["note"] = "bandwidth, stability and attitude-hold constraints are differenced from the perturbed linearizations; --method applies to quickness constraints";
     j["g"] = base.constraints[static_cast<std::size_t>(constraint)].value;
     j["components"] = Json::array();
     for (int i = 0; i < kNumDesignVariables; ++i) {

@@ -8,6 +8,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <exception>
+#include <limits>
 #include <stdexcept>
 
 namespace rotorhq {
@@ -20,7 +21,9 @@ struct CvodeIntegrator::Impl {
   SUNLinearSolver ls = nullptr;
   void* mem = nullptr;
   Rhs rhs;
+  RootFunctions roots;
   int n = 0;
+  int n_roots = 0;
   std::optional<Eigen::MatrixXd> constant_jacobian;
   std::string cvode_message;  // last message from CVODE's error handler
   std::string* callback_error = nullptr;
@@ -49,6 +52,20 @@ struct CvodeCallbacks {
       return -1;
     } catch (...) {
       if (impl->callback_error) *impl->callback_error = "unknown exception in the right-hand side";
+      return -1;
+    }
+  }
+  static int Root(realtype t, N_Vector y, realtype* gout, void* user) {
+    auto* impl = static_cast<CvodeIntegrator::Impl*>(user);
+    try {
+      Eigen::Map<const Eigen::VectorXd> ym(N_VGetArrayPointer(y), impl->n);
+      Eigen::Map<Eigen::VectorXd> gm(gout, impl->n_roots);
+      return impl->roots(t, ym, gm) == 0 ? 0 : -1;
+    } catch (const std::exception& e) {
+      if (impl->callback_error) *impl->callback_error = e.what();
+      return -1;
+    } catch (...) {
+      if (impl->callback_error) *impl->callback_error = "unknown exception in a root function";
       return -1;
     }
   }
@@ -121,13 +138,41 @@ bool CvodeIntegrator::SetStopTime(double t) {
   return true;
 }
 
+void CvodeIntegrator::SetRootFunctions(int n_roots, RootFunctions g) {
+  Impl& I = *impl_;
+  I.roots = std::move(g);
+  I.n_roots = n_roots;
+  Check(CVodeRootInit(I.mem, n_roots, n_roots > 0 ? &CvodeCallbacks::Root : nullptr), "CVodeRootInit",
+        I.cvode_message);
+}
+
+void CvodeIntegrator::Restart(double t, const Eigen::VectorXd& y) {
+  Impl& I = *impl_;
+  if (y.size() != I.n) throw std::invalid_argument("CVODE: the restart state does not match the state size.");
+  Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(I.y), I.n) = y;
+  Check(CVodeReInit(I.mem, t, I.y), "CVodeReInit", I.cvode_message);
+  // CVODE 6.4 keeps a stop time across CVodeReInit (and has no CVodeClearStopTime): move it out of
+  // the way; the caller sets the next one.
+  Check(CVodeSetStopTime(I.mem, std::numeric_limits<double>::max()), "CVodeSetStopTime");
+  t_reached_ = t;
+}
+
 bool CvodeIntegrator::AdvanceTo(double t_out, Eigen::VectorXd& y) {
   Impl& I = *impl_;
   double t_reached = 0.0;
   int flag = CV_SUCCESS;
+  roots_found_.clear();
   do {
     flag = CVode(I.mem, t_out, I.y, &t_reached, CV_NORMAL);
   } while (flag == CV_TSTOP_RETURN && t_reached < t_out);
+  t_reached_ = t_reached;
+  if (flag == CV_ROOT_RETURN) {
+    roots_found_.assign(static_cast<std::size_t>(I.n_roots), 0);
+    if (CVodeGetRootInfo(I.mem, roots_found_.data()) < 0) {
+      error_ = "CVodeGetRootInfo failed after a root was found.";
+      return false;
+    }
+  }
   if (flag < 0) {
     const char* name = CVodeGetReturnFlagName(flag);
     error_ = fmt::format("integration failed at t = {:.4f} s: CVode returned {}{}{}", t_reached, name ? name : "?",

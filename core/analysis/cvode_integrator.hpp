@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace rotorhq {
 
@@ -46,7 +47,24 @@ class CvodeIntegrator {
   CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
 
   /// Integrates to t_out (CV_NORMAL, interpolated output). Returns false on failure; LastError() says why.
+  /// With root functions set, it stops early at a root (RootFound() then lists them); call it again with
+  /// the same t_out to go on.
   bool AdvanceTo(double t_out, Eigen::VectorXd& y);
+  /// Time reached by the last AdvanceTo (t_out, or the root's time when it stopped at a root).
+  double TimeReached() const { return t_reached_; }
+
+  /// g(t, y, gout) fills gout (size n_roots) with functions whose zero crossings CVODE locates
+  /// (CVodeRootInit); returns 0, or non-zero to stop the integration as failed.
+  using RootFunctions = std::function<int(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
+                                          Eigen::Ref<Eigen::VectorXd> gout)>;
+  /// Throws std::runtime_error naming the CVODE function if the setup fails.
+  void SetRootFunctions(int n_roots, RootFunctions g);
+  /// After an AdvanceTo that stopped at a root: per root function 0 (no crossing), +1 (g rising
+  /// through zero) or -1 (falling); empty when the last AdvanceTo did not stop at a root.
+  const std::vector<int>& RootFound() const { return roots_found_; }
+  /// Restarts the integration at (t, y) with the same options and root functions (CVodeReInit): used
+  /// at input corners, where the right-hand side's derivative and the root functions may jump.
+  void Restart(double t, const Eigen::VectorXd& y);
   /// Forbid CVODE to step past t (an input corner); cleared automatically once reached.
   bool SetStopTime(double t);
 
@@ -60,6 +78,8 @@ class CvodeIntegrator {
   std::unique_ptr<Impl> impl_;
   std::string error_;
   std::string callback_error_;
+  double t_reached_ = 0.0;
+  std::vector<int> roots_found_;
   friend struct CvodeCallbacks;
 };
 

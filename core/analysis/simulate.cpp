@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <stdexcept>
 
@@ -67,31 +68,153 @@ std::vector<double> Corners(const std::vector<StepInput>& inputs, double duratio
   return c;
 }
 
-// Shared driver: integrates `rhs` from y0, samples at the output rate, records via `record`.
+// Sum of the inputs' slopes on the interval that contains t (the ramps' slopes while they ramp).
+Eigen::VectorXd InputSlopes(const std::vector<StepInput>& inputs, double t, int num_inputs) {
+  Eigen::VectorXd du = Eigen::VectorXd::Zero(num_inputs);
+  for (const auto& in : inputs) {
+    if (in.ramp_s > 0.0 && t > in.start_s && t < in.start_s + in.ramp_s) {
+      du[in.channel] += in.amplitude / in.ramp_s;
+    }
+  }
+  return du;
+}
+
+// Records the extrema of the watched signals. g_i = w_x f(t, y) + w_u u'(t) on the current input
+// interval; CVODE reports where g_i crosses zero (falling: a maximum of the signal).
+class ExtremaRecorder {
+ public:
+  using InputAt = std::function<Eigen::VectorXd(double)>;
+  ExtremaRecorder(const std::vector<WatchedSignal>& watch, CvodeIntegrator::Rhs rhs, InputAt u_at,
+                  const std::vector<StepInput>& inputs, int num_states, int num_inputs)
+      : watch_(watch), rhs_(std::move(rhs)), u_at_(std::move(u_at)), inputs_(inputs),
+        n_(num_states), nu_(num_inputs), ydot_(num_states), extrema_(watch.size()) {
+    for (const auto& w : watch_) {
+      if (w.state_weights.size() != n_ || (w.input_weights.size() != 0 && w.input_weights.size() != nu_)) {
+        throw std::invalid_argument("a watched signal's weights do not match the model's states and inputs.");
+      }
+    }
+  }
+  int size() const { return static_cast<int>(watch_.size()); }
+  // Whether a signal depends on the inputs directly (its derivative then jumps at input corners).
+  bool HasInputTerms() const {
+    for (const auto& w : watch_) {
+      if (w.input_weights.size() != 0 && w.input_weights.cwiseAbs().maxCoeff() > 0.0) return true;
+    }
+    return false;
+  }
+  // The input slopes of the interval that begins at t (right limit).
+  void EnterInterval(double t, double t_next) { du_ = InputSlopes(inputs_, 0.5 * (t + t_next), nu_); }
+  int Derivatives(double t, const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Ref<Eigen::VectorXd> g) {
+    const int flag = rhs_(t, y, ydot_);
+    if (flag != 0) return flag;
+    for (int i = 0; i < size(); ++i) {
+      const auto& w = watch_[static_cast<std::size_t>(i)];
+      g[i] = w.state_weights.dot(ydot_) + (w.input_weights.size() ? w.input_weights.dot(du_) : 0.0);
+    }
+    return 0;
+  }
+  double Value(int i, double t, const Eigen::VectorXd& y) const {
+    const auto& w = watch_[static_cast<std::size_t>(i)];
+    return w.state_weights.dot(y) + (w.input_weights.size() ? w.input_weights.dot(u_at_(t)) : 0.0);
+  }
+  void Add(int i, double t, const Eigen::VectorXd& y, bool maximum, bool corner) {
+    extrema_[static_cast<std::size_t>(i)].extrema.push_back({t, Value(i, t, y), maximum, corner});
+  }
+  void Begin(double t, const Eigen::VectorXd& y) {
+    for (int i = 0; i < size(); ++i) extrema_[static_cast<std::size_t>(i)].initial_value = Value(i, t, y);
+  }
+  void End(double t, const Eigen::VectorXd& y) {
+    Eigen::VectorXd g(size());
+    if (Derivatives(t, y, g) != 0) g.setZero();
+    for (int i = 0; i < size(); ++i) {
+      auto& e = extrema_[static_cast<std::size_t>(i)];
+      e.final_value = Value(i, t, y);
+      e.final_slope = g[i];
+      e.t_end_s = t;
+    }
+  }
+  std::vector<SignalExtrema> Take() { return std::move(extrema_); }
+
+ private:
+  const std::vector<WatchedSignal>& watch_;
+  CvodeIntegrator::Rhs rhs_;
+  InputAt u_at_;
+  const std::vector<StepInput>& inputs_;
+  int n_, nu_;
+  Eigen::VectorXd ydot_, du_;
+  std::vector<SignalExtrema> extrema_;
+};
+
+// Shared driver: integrates `rhs` from y0, samples at the output rate, records via `record`; with
+// watched signals, locates their extrema by root finding and restarts the integration at input corners.
 template <typename Record>
 SimulationResult Drive(CvodeIntegrator::Rhs rhs, const Eigen::VectorXd& y0, const CvodeOptions& cv,
-                       const std::vector<StepInput>& inputs, const SimulationOptions& options, Record record) {
+                       const std::vector<StepInput>& inputs, const SimulationOptions& options,
+                       ExtremaRecorder::InputAt u_at, int num_inputs, Record record) {
   SimulationResult result;
   const int samples = static_cast<int>(std::floor(options.duration_s * options.sample_rate_hz + 1e-9)) + 1;
   const double dt = 1.0 / options.sample_rate_hz;
   result.time_s.reserve(static_cast<std::size_t>(samples));
+  std::optional<ExtremaRecorder> watch;
+  if (!options.watch.empty()) {
+    watch.emplace(options.watch, rhs, std::move(u_at), inputs, static_cast<int>(y0.size()), num_inputs);
+  }
   CvodeIntegrator integ(std::move(rhs), 0.0, y0, cv);
   const std::vector<double> corners = Corners(inputs, options.duration_s);
   std::size_t next_corner = 0;
+  auto interval_end = [&](double t) {
+    return next_corner < corners.size() ? corners[next_corner] : std::max(t, options.duration_s) + 1.0;
+  };
+  if (watch) {
+    // Without direct input terms the derivatives are continuous across corners: one interval.
+    watch->EnterInterval(0.0, interval_end(0.0));
+    integ.SetRootFunctions(watch->size(), [&](double t, const Eigen::Ref<const Eigen::VectorXd>& y,
+                                              Eigen::Ref<Eigen::VectorXd> g) {
+      return watch->Derivatives(t, y, g);
+    });
+    watch->Begin(0.0, y0);
+  }
+  // Advances to t_out, recording every root on the way.
+  auto advance = [&](double t_out, Eigen::VectorXd& y) {
+    while (true) {
+      if (!integ.AdvanceTo(t_out, y)) return false;
+      if (integ.RootFound().empty()) return true;
+      const double tr = integ.TimeReached();
+      for (int i = 0; i < watch->size(); ++i) {
+        const int dir = integ.RootFound()[static_cast<std::size_t>(i)];
+        if (dir != 0) watch->Add(i, tr, y, dir < 0, false);
+      }
+      if (tr >= t_out) return true;
+    }
+  };
   Eigen::VectorXd y = y0;
   for (int i = 0; i < samples; ++i) {
     const double t = i * dt;
     if (i > 0) {
       // Stop exactly at input corners between the previous sample and this one.
       while (next_corner < corners.size() && corners[next_corner] <= t) {
-        if (!integ.SetStopTime(corners[next_corner]) || !integ.AdvanceTo(corners[next_corner], y)) {
+        const double tc = corners[next_corner];
+        if (!integ.SetStopTime(tc) || !advance(tc, y)) {
           result.status = SimulationStatus::kIntegratorFailure;
           result.message = integ.LastError();
           return result;
         }
         ++next_corner;
+        if (watch && watch->HasInputTerms()) {
+          // The signals' derivatives jump here (u' changes): a jump through zero is an extremum, and
+          // the integration restarts so that root finding sees the new interval's derivatives.
+          Eigen::VectorXd left(watch->size()), right(watch->size());
+          const bool ok_left = watch->Derivatives(tc, y, left) == 0;
+          watch->EnterInterval(tc, interval_end(tc));
+          const bool ok_right = watch->Derivatives(tc, y, right) == 0;
+          for (int k = 0; ok_left && ok_right && k < watch->size(); ++k) {
+            const int kind = ExtremumKind(left[k], right[k]);
+            if (kind != 0) watch->Add(k, tc, y, kind > 0, true);
+          }
+          integ.Restart(tc, y);
+        }
       }
-      if (!integ.AdvanceTo(t, y)) {
+      if (t > integ.TimeReached() && !advance(t, y)) {
         result.status = SimulationStatus::kIntegratorFailure;
         result.message = integ.LastError();
         break;
@@ -114,6 +237,10 @@ SimulationResult Drive(CvodeIntegrator::Rhs rhs, const Eigen::VectorXd& y0, cons
   result.states.conservativeResize(n_rec, Eigen::NoChange);
   result.outputs.conservativeResize(n_rec, Eigen::NoChange);
   result.inputs.conservativeResize(n_rec, Eigen::NoChange);
+  if (watch && result.ok() && n_rec > 0) {
+    watch->End(result.time_s.back(), y);
+    result.extrema = watch->Take();
+  }
   const CvodeStats st = integ.Stats();
   result.steps = st.steps;
   result.rhs_evaluations = st.rhs_evaluations;
@@ -170,7 +297,11 @@ SimulationResult SimulateNonlinear(const ModelParameters& m, const TrimResult& t
       res.outputs.row(i) << f.controls.theta0, f.controls.theta1c, f.controls.theta1s, f.controls.theta_tr;
       res.inputs.row(i) << p.lateral, p.longitudinal, p.collective, p.pedal;
     };
-    r = Drive(rhs, trim.state, cv, inputs, options, record);
+    auto u_at = [&](double t) {
+      const PilotInputs p = pilot_at(t);
+      return Eigen::Vector4d(p.lateral, p.longitudinal, p.collective, p.pedal).eval();
+    };
+    r = Drive(rhs, trim.state, cv, inputs, options, u_at, kNumPilotInputs, record);
   } catch (const std::runtime_error& e) {
     r.status = SimulationStatus::kIntegratorFailure;
     r.message = e.what();
@@ -219,7 +350,7 @@ SimulationResult SimulateLinear(const LinearModel& model, const std::vector<Step
       res.outputs.row(i) = (model.C * y + model.D * u).transpose();
       res.inputs.row(i) = u.transpose();
     };
-    r = Drive(rhs, y0, cv, inputs, options, record);
+    r = Drive(rhs, y0, cv, inputs, options, u_at, nu, record);
   } catch (const std::runtime_error& e) {
     r.status = SimulationStatus::kIntegratorFailure;
     r.message = e.what();

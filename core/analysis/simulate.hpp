@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/analysis/extrema.hpp"
 #include "core/analysis/linear_model.hpp"
 #include "core/analysis/trim.hpp"
 
@@ -38,6 +39,10 @@ struct SimulationOptions {
   bool use_trim_jacobian = true;
   /// Called at every output sample with the time reached; return false to cancel.
   std::function<bool(double t_s)> progress;
+  /// Signals whose local extrema are located exactly by CVODE's root finding on their derivatives
+  /// (SimulationResult::extrema); the integration restarts at input corners when any are watched.
+  /// Nonlinear model: weights on the 34 states and the 4 pilot inputs; linear: its states and inputs.
+  std::vector<WatchedSignal> watch;
   void Validate() const;
 };
 
@@ -50,6 +55,7 @@ struct SimulationResult {
   Eigen::MatrixXd states;              ///< samples x states
   Eigen::MatrixXd outputs;             ///< samples x outputs (linear: y = Cx + Du; nonlinear: the 4 controls, rad)
   Eigen::MatrixXd inputs;              ///< samples x inputs (nonlinear: the 4 pilot inputs)
+  std::vector<SignalExtrema> extrema;  ///< one per SimulationOptions::watch entry, when ok
   long steps = 0;
   long rhs_evaluations = 0;
   bool ok() const { return status == SimulationStatus::kOk; }

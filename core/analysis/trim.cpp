@@ -75,6 +75,8 @@ TrimReference TrimResult::Reference() const {
   ref.phi_rad = state[kPhi];
   ref.theta_rad = state[kTheta];
   ref.psi_rad = state[kPsi];
+  ref.u_m_s = state[kU];
+  ref.v_m_s = state[kV];
   return ref;
 }
 

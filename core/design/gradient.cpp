@@ -76,7 +76,8 @@ const PerturbedDesign::Nonlinear& PerturbationSet::NonlinearRun(PerturbedDesign&
     r.message = "perturbed trim failed: " + p.trim.message;
   } else {
     const ManeuverSettings& ms = problem_.settings.maneuvers;
-    const SimulationOptions so = ManeuverSimulationOptions(ms);
+    SimulationOptions so = ManeuverSimulationOptions(ms);
+    so.watch = QuicknessSignals(input);
     const ModelParameters m = BuildModelParameters(problem_.aircraft, p.design);
     // The baseline closed-loop A is a fine Newton matrix for the perturbed design.
     const SimulationResult sim =
@@ -84,8 +85,8 @@ const PerturbedDesign::Nonlinear& PerturbationSet::NonlinearRun(PerturbedDesign&
     if (!sim.ok()) {
       r.message = sim.message;
     } else {
-      const int att = input == kLateral ? kPhi : kTheta, rate = input == kLateral ? kP : kQ;
-      const hq::QuicknessResult q = hq::ComputeQuickness(sim.time_s, sim.StateColumn(att), sim.StateColumn(rate), p.trim.state[att]);
+      const int att = input == kLateral ? kPhi : kTheta;
+      const hq::QuicknessResult q = hq::ComputeQuickness(sim.extrema[0], sim.extrema[1], p.trim.state[att]);
       r.effort = ManeuverControlEffort(sim, p.trim, problem_.settings.objective);
       if (q.quickness_per_s) {
         r.ok = true;
@@ -214,14 +215,8 @@ LinearModel ReachableFrom(const LinearModel& model, int input, int output) {
 
 namespace {
 
-hq::ChartPoint PointFromResponse(const LinearResponse& r, const QuicknessLeg& leg, bool* ok, std::string* msg) {
-  std::vector<double> att(static_cast<std::size_t>(r.outputs.rows())), rate(att.size());
-  for (Eigen::Index i = 0; i < r.outputs.rows(); ++i) {
-    att[static_cast<std::size_t>(i)] = r.outputs(i, 0);
-    rate[static_cast<std::size_t>(i)] = r.outputs(i, 1);
-  }
-  (void)leg;
-  const hq::QuicknessResult q = hq::ComputeQuickness(r.time_s, att, rate, 0.0);
+hq::ChartPoint PointFromExtrema(const std::vector<SignalExtrema>& e, bool* ok, std::string* msg) {
+  const hq::QuicknessResult q = hq::ComputeQuickness(e[0], e[1], 0.0);
   if (!q.quickness_per_s) {
     *ok = false;
     *msg = q.notes.empty() ? "the low-order model does not respond" : q.notes.front();
@@ -288,9 +283,8 @@ LowOrderPoint LowOrderChartPoint(const LinearModel& cl, GradientMethod method, c
         return out;
       }
     }
-    const Eigen::MatrixXd u = RampHoldInput(reduced.NumInputs(), input, amp, ms.ramp_s, o.low_order_dt_s, ms.duration_s);
-    const LinearResponse r = SimulateLinearResponse(reduced, o.low_order_dt_s, u);
-    out.point = PointFromResponse(r, leg, &out.ok, &out.message);
+    const auto extrema = ExtremaOfLinearRampResponse(reduced, input, amp, ms.ramp_s, ms.duration_s, o.low_order_dt_s);
+    out.point = PointFromExtrema(extrema, &out.ok, &out.message);
   } catch (const std::invalid_argument& e) {
     out.ok = false;
     out.message = e.what();
@@ -462,6 +456,12 @@ bool AddFiniteDifferenceGradients(PerturbationSet& set, ProblemGradient& pg, boo
       const int index = kFlapCollectiveStability + static_cast<int>(k);
       pg.constraints[static_cast<std::size_t>(index)][ii] =
           (stab[k].value - base.constraints[static_cast<std::size_t>(index)].value) / p.step;
+    }
+    // Attitude hold from the perturbed closed loop.
+    const auto holds = AttitudeHolds(cl);
+    for (auto [index, k] : {std::pair{kRollAttitudeHold, 0}, std::pair{kPitchAttitudeHold, 1}}) {
+      pg.constraints[static_cast<std::size_t>(index)][ii] =
+          (holds[static_cast<std::size_t>(k)].margin - base.constraints[static_cast<std::size_t>(index)].value) / p.step;
     }
     if (!with_effort) continue;
     if (nonlinear_objective) {

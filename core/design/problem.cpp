@@ -59,7 +59,9 @@ const std::array<std::string_view, kNumConstraints>& ConstraintNames() {
       "lag regressive stability",
       "lag progressive stability",
       "lag differential stability",
-      "closed-loop stability"};
+      "closed-loop stability",
+      "roll attitude hold",
+      "pitch attitude hold"};
   return names;
 }
 
@@ -67,7 +69,23 @@ ConstraintKind KindOf(int c) {
   if (c <= kPitchQuickness) return ConstraintKind::kQuickness;
   if (c <= kPitchBandwidth) return ConstraintKind::kBandwidth;
   if (c < kClosedLoopStability) return ConstraintKind::kRotorStability;
-  return ConstraintKind::kClosedLoopStability;
+  if (c == kClosedLoopStability) return ConstraintKind::kClosedLoopStability;
+  return ConstraintKind::kAttitudeHold;
+}
+
+std::array<hq::AttitudeHoldResult, 2> AttitudeHolds(const LinearModel& closed_loop) {
+  return {hq::CheckAttitudeHold(closed_loop, kLateral, kPhi, kPhiCmd),
+          hq::CheckAttitudeHold(closed_loop, kLongitudinal, kTheta, kThetaCmd)};
+}
+
+ConstraintValue AttitudeHoldConstraint(int index, const hq::AttitudeHoldResult& h) {
+  ConstraintValue c;
+  c.name = std::string(ConstraintNames()[static_cast<std::size_t>(index)]);
+  c.kind = ConstraintKind::kAttitudeHold;
+  c.value = h.margin;
+  c.feasible = h.holds;
+  c.detail = h.summary;
+  return c;
 }
 
 std::string_view ToString(EvaluationStatus status) {
@@ -82,6 +100,12 @@ std::string_view ToString(EvaluationStatus status) {
 
 StepInput ManeuverInput(const ManeuverSettings& s, int axis) {
   return StepInput{axis, axis == kLateral ? s.roll_amplitude_rad : s.pitch_amplitude_rad, 0.0, s.ramp_s};
+}
+
+std::vector<WatchedSignal> QuicknessSignals(int axis) {
+  const bool roll = axis == kLateral;
+  return {WatchedSignal::State(roll ? kPhi : kTheta, kNumStates),
+          WatchedSignal::State(roll ? kP : kQ, kNumStates)};
 }
 
 SimulationOptions ManeuverSimulationOptions(const ManeuverSettings& s) {
@@ -266,6 +290,11 @@ Evaluation Evaluate(const Problem& problem, const Design& design, const Evaluate
   const auto& cl = ev.linearization.closed_loop;
   ev.roll_bandwidth = hq::ComputeBandwidth(FrequencyResponseEvaluator(cl, kLateral, kPhi), hq::ResponseType::kAttitudeCommand);
   ev.pitch_bandwidth = hq::ComputeBandwidth(FrequencyResponseEvaluator(cl, kLongitudinal, kTheta), hq::ResponseType::kAttitudeCommand);
+  {
+    const auto holds = AttitudeHolds(cl);
+    ev.roll_hold = holds[0];
+    ev.pitch_hold = holds[1];
+  }
   ev.roll_bandwidth_chart = BandwidthPoint(roll_bw, ev.roll_bandwidth);
   ev.pitch_bandwidth_chart = BandwidthPoint(pitch_bw, ev.pitch_bandwidth);
   if (cancelled()) return finish();
@@ -281,6 +310,7 @@ Evaluation Evaluate(const Problem& problem, const Design& design, const Evaluate
   };
   for (const Leg& leg : {Leg{kLateral, kPhi, kP, &ev.roll, &ev.roll_quickness, &roll_q},
                          Leg{kLongitudinal, kTheta, kQ, &ev.pitch, &ev.pitch_quickness, &pitch_q}}) {
+    so.watch = QuicknessSignals(leg.axis);
     leg.out->simulation = SimulateNonlinear(m, ev.trim, {ManeuverInput(s.maneuvers, leg.axis)}, so, &cl.A);
     const SimulationResult& r = leg.out->simulation;
     if (r.status == SimulationStatus::kCancelled) {
@@ -293,8 +323,7 @@ Evaluation Evaluate(const Problem& problem, const Design& design, const Evaluate
       ev.message = fmt::format("{} manoeuvre: {}", leg.axis == kLateral ? "roll" : "pitch", r.message);
       return finish();
     }
-    leg.out->quickness = hq::ComputeQuickness(r.time_s, r.StateColumn(leg.attitude), r.StateColumn(leg.rate),
-                                              ev.trim.state[leg.attitude]);
+    leg.out->quickness = hq::ComputeQuickness(r.extrema[0], r.extrema[1], ev.trim.state[leg.attitude]);
     leg.out->control_effort = ManeuverControlEffort(r, ev.trim, s.objective);
     const auto& q = leg.out->quickness;
     if (q.quickness_per_s) {
@@ -311,6 +340,8 @@ Evaluation Evaluate(const Problem& problem, const Design& design, const Evaluate
   ev.constraints.push_back(ChartConstraint(kRollBandwidth, ev.roll_bandwidth_chart, roll_bw));
   ev.constraints.push_back(ChartConstraint(kPitchBandwidth, ev.pitch_bandwidth_chart, pitch_bw));
   for (auto& c : StabilityConstraints(ev.closed_loop_modes, s.constraints)) ev.constraints.push_back(c);
+  ev.constraints.push_back(AttitudeHoldConstraint(kRollAttitudeHold, ev.roll_hold));
+  ev.constraints.push_back(AttitudeHoldConstraint(kPitchAttitudeHold, ev.pitch_hold));
 
   ev.control_effort = ev.roll.control_effort + ev.pitch.control_effort;
   ev.violation = 0.0;

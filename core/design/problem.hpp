@@ -19,6 +19,7 @@
 #include "core/hq/chart_set.hpp"
 #include "core/hq/distance.hpp"
 #include "core/hq/metrics.hpp"
+#include "core/hq/response_type.hpp"
 
 namespace rotorhq {
 
@@ -83,10 +84,12 @@ enum ConstraintIndex : int {
   kLagProgressiveStability,
   kLagDifferentialStability,
   kClosedLoopStability,
+  kRollAttitudeHold,
+  kPitchAttitudeHold,
   kNumConstraints
 };
 
-enum class ConstraintKind { kQuickness, kBandwidth, kRotorStability, kClosedLoopStability };
+enum class ConstraintKind { kQuickness, kBandwidth, kRotorStability, kClosedLoopStability, kAttitudeHold };
 
 /// Names of the constraints ("roll quickness", "lag regressive stability", ...).
 const std::array<std::string_view, kNumConstraints>& ConstraintNames();
@@ -131,6 +134,8 @@ struct Evaluation {
   std::vector<Mode> closed_loop_modes;
   ManeuverEvaluation roll, pitch;
   hq::BandwidthResult roll_bandwidth, pitch_bandwidth;
+  /// Response type of the roll and pitch axes: does the closed loop hold attitude (ACAH)?
+  hq::AttitudeHoldResult roll_hold, pitch_hold;
   ChartEvaluation roll_quickness, pitch_quickness, roll_bandwidth_chart, pitch_bandwidth_chart;
   std::vector<ConstraintValue> constraints;  ///< kNumConstraints entries when status == kOk
   double control_effort = 0;  ///< J, deg^2 s
@@ -165,8 +170,20 @@ ChartEvaluation PlaceOnChart(const hq::Chart& chart, hq::ChartPoint point);
 /// of the result corresponds to constraint kFlapCollectiveStability + i.
 std::vector<ConstraintValue> StabilityConstraints(const std::vector<Mode>& modes, const ConstraintSettings& s);
 
+/// The response type of the roll and pitch axes of a closed loop (hq::CheckAttitudeHold on phi / phi_m
+/// for the lateral input, theta / theta_m for the longitudinal one).
+std::array<hq::AttitudeHoldResult, 2> AttitudeHolds(const LinearModel& closed_loop);
+
+/// Constraint kRollAttitudeHold or kPitchAttitudeHold: g = the hold margin (<= 0 when the attitude
+/// stays within 10 % of the command for 6 s; in units of that tolerance).
+ConstraintValue AttitudeHoldConstraint(int index, const hq::AttitudeHoldResult& hold);
+
 /// The pilot input of manoeuvre `axis` (kLateral for roll, kLongitudinal for pitch).
 StepInput ManeuverInput(const ManeuverSettings& s, int axis);
+
+/// The signals whose extrema give a manoeuvre's quickness (the attitude, then its body rate: phi, p for
+/// kLateral; theta, q for kLongitudinal), for SimulationOptions::watch and hq::ComputeQuickness.
+std::vector<WatchedSignal> QuicknessSignals(int axis);
 
 /// CVODE options of the manoeuvres: their duration, sample rate and relative tolerance.
 SimulationOptions ManeuverSimulationOptions(const ManeuverSettings& s);

@@ -1,5 +1,7 @@
 #include "core/hq/metrics.hpp"
 
+#include "core/analysis/brent.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -37,61 +39,6 @@ void AppendRefined(const ResponseFunction& f, const ScanPoint& a, double w1, Com
   AppendRefined(f, a, wm, f(wm), depth + 1, out);
   const ScanPoint mid = out.back();
   AppendRefined(f, mid, w1, g1, depth + 1, out);
-}
-
-// Brent's method (Brent 1973, as in Numerical Recipes' zbrent) for a root of h in [a, b] with
-// h(a), h(b) of opposite sign (or zero); converges to the floating-point resolution of the root.
-double BrentRoot(const std::function<double(double)>& h, double a, double b, double fa, double fb) {
-  if (fa == 0.0) return a;
-  if (fb == 0.0) return b;
-  double c = b, fc = fb, d = b - a, e = d;
-  for (int it = 0; it < 200; ++it) {
-    if ((fb > 0.0) == (fc > 0.0)) {
-      c = a;
-      fc = fa;
-      e = d = b - a;
-    }
-    if (std::abs(fc) < std::abs(fb)) {
-      a = b;
-      b = c;
-      c = a;
-      fa = fb;
-      fb = fc;
-      fc = fa;
-    }
-    const double tol = 2.0 * std::numeric_limits<double>::epsilon() * std::abs(b);
-    const double xm = 0.5 * (c - b);
-    if (std::abs(xm) <= tol || fb == 0.0) return b;
-    if (std::abs(e) >= tol && std::abs(fa) > std::abs(fb)) {
-      const double s = fb / fa;
-      double p, q;
-      if (a == c) {
-        p = 2.0 * xm * s;
-        q = 1.0 - s;
-      } else {
-        const double qq = fa / fc, r = fb / fc;
-        p = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
-        q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
-      }
-      if (p > 0.0) q = -q;
-      p = std::abs(p);
-      if (2.0 * p < std::min(3.0 * xm * q - std::abs(tol * q), std::abs(e * q))) {
-        e = d;
-        d = p / q;
-      } else {
-        d = xm;
-        e = d;
-      }
-    } else {
-      d = xm;
-      e = d;
-    }
-    a = b;
-    fa = fb;
-    b += std::abs(d) > tol ? d : (xm > 0.0 ? tol : -tol);
-    fb = h(b);
-  }
-  return b;
 }
 
 std::string Hz(double w) { return fmt::format("{:.4g} rad/s", w); }
@@ -357,121 +304,82 @@ BandwidthResult ComputeBandwidth(const FrequencyResponse& s, ResponseType type) 
   return r;
 }
 
-namespace {
-
-struct Extremum {
-  double value;
-  double t;
-};
-
-// Curvature (2a of the parabola) through samples k-1, k, k+1 (non-uniform steps allowed).
-double Curvature(const std::vector<double>& t, const std::vector<double>& y, std::size_t k,
-                 double* slope) {
-  const double h1 = t[k] - t[k - 1], h2 = t[k + 1] - t[k];
-  const double a = ((y[k + 1] - y[k]) / h2 + (y[k - 1] - y[k]) / h1) / (h1 + h2);
-  if (slope) *slope = (y[k + 1] - y[k]) / h2 - a * h2;
-  return 2.0 * a;
-}
-
-// Maximum of y at sample k, refined by the parabola through its neighbours unless it is a corner.
-Extremum RefineMax(const std::vector<double>& t, const std::vector<double>& y, std::size_t k) {
-  const std::size_t n = y.size();
-  if (k == 0 || k + 1 >= n) return {y[k], t[k]};
-  double b = 0.0;
-  const double c2 = Curvature(t, y, k, &b);
-  if (!(c2 < 0.0)) return {y[k], t[k]};
-  double neighbour = 0.0;
-  if (k >= 2) neighbour = std::max(neighbour, std::abs(Curvature(t, y, k - 1, nullptr)));
-  if (k + 2 < n) neighbour = std::max(neighbour, std::abs(Curvature(t, y, k + 1, nullptr)));
-  if ((k >= 2 || k + 2 < n) && std::abs(c2) > 4.0 * neighbour)
-    return {y[k], t[k]};  // a corner, not a smooth peak
-  const double a = 0.5 * c2;
-  const double tau = std::clamp(-b / (2.0 * a), t[k - 1] - t[k], t[k + 1] - t[k]);
-  return {y[k] + b * tau + a * tau * tau, t[k] + tau};
-}
-
-}  // namespace
-
-QuicknessResult ComputeQuickness(const std::vector<double>& t, const std::vector<double>& attitude,
-                                 const std::vector<double>& rate,
+QuicknessResult ComputeQuickness(const SignalExtrema& attitude, const SignalExtrema& rate,
                                  std::optional<double> initial_attitude_rad) {
-  const std::size_t n = t.size();
-  if (attitude.size() != n || rate.size() != n) {
-    throw std::invalid_argument(fmt::format(
-        "Quickness needs time, attitude and rate histories of equal length, not {}, {} and {}.", n,
-        attitude.size(), rate.size()));
-  }
-  if (n < 3)
-    throw std::invalid_argument(fmt::format("Quickness needs at least 3 samples, not {}.", n));
-  for (std::size_t k = 0; k < n; ++k) {
-    if (!std::isfinite(t[k]) || !std::isfinite(attitude[k]) || !std::isfinite(rate[k])) {
-      throw std::invalid_argument(fmt::format("Sample {} of the time history is not finite.", k));
-    }
-    if (k > 0 && !(t[k] > t[k - 1])) {
-      throw std::invalid_argument(
-          fmt::format("Time must be strictly increasing, but sample {} is at {} s after {} s.", k,
-                      t[k], t[k - 1]));
-    }
+  auto finite = [](const SignalExtrema& s) {
+    if (!std::isfinite(s.initial_value) || !std::isfinite(s.final_value) || !std::isfinite(s.t_end_s))
+      return false;
+    for (const Extremum& e : s.extrema)
+      if (!std::isfinite(e.t_s) || !std::isfinite(e.value)) return false;
+    return true;
+  };
+  if (!finite(attitude) || !finite(rate)) {
+    throw std::invalid_argument("The attitude or rate history of the quickness is not finite.");
   }
   QuicknessResult r;
-  const double initial = initial_attitude_rad.value_or(attitude[0]);
-  std::size_t k_ext = 0;
-  for (std::size_t k = 1; k < n; ++k)
-    if (std::abs(attitude[k] - initial) > std::abs(attitude[k_ext] - initial)) k_ext = k;
-  const double extreme = attitude[k_ext] - initial;
+  const double initial = initial_attitude_rad.value_or(attitude.initial_value);
+  // The largest excursion: at an attitude extremum or at the end of the record.
+  double extreme = attitude.final_value - initial, t_extreme = attitude.t_end_s;
+  for (const Extremum& e : attitude.extrema) {
+    if (std::abs(e.value - initial) > std::abs(extreme)) {
+      extreme = e.value - initial;
+      t_extreme = e.t_s;
+    }
+  }
   if (!(std::abs(extreme) > 0.0)) {
     r.notes.push_back("Quickness is undefined: the attitude does not change.");
     return r;
   }
   r.direction = extreme > 0.0 ? 1 : -1;
   const double s = r.direction;
-  std::vector<double> d(n), q(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    d[k] = s * (attitude[k] - initial);
-    q[k] = s * rate[k];
+  r.delta_pk_rad = s * extreme;
+  r.t_pk_s = t_extreme;
+
+  // The largest rate in the direction of the change: at a rate extremum or an end of the record.
+  r.rate_pk_rad_s = s * rate.initial_value;
+  r.t_rate_pk_s = 0.0;
+  if (s * rate.final_value > r.rate_pk_rad_s) {
+    r.rate_pk_rad_s = s * rate.final_value;
+    r.t_rate_pk_s = rate.t_end_s;
   }
-  const Extremum pk = RefineMax(t, d, k_ext);
-  r.delta_pk_rad = pk.value;
-  r.t_pk_s = pk.t;
-
-  const auto k_rate = static_cast<std::size_t>(std::max_element(q.begin(), q.end()) - q.begin());
-  const Extremum rp = RefineMax(t, q, k_rate);
-  r.rate_pk_rad_s = rp.value;
-  r.t_rate_pk_s = rp.t;
-
-  if (k_ext + 1 == n) {
-    r.delta_min_rad = r.delta_pk_rad;
-    r.t_min_s = t[n - 1];
-    if (std::abs(q[n - 1]) > 0.01 * std::abs(r.rate_pk_rad_s)) {
-      r.notes.push_back(fmt::format(
-          "The attitude is still changing at the end of the record ({:.3g} % of the peak "
-          "rate); a longer record may change delta_pk.",
-          100.0 * std::abs(q[n - 1]) / std::abs(r.rate_pk_rad_s)));
+  for (const Extremum& e : rate.extrema) {
+    if (s * e.value > r.rate_pk_rad_s) {
+      r.rate_pk_rad_s = s * e.value;
+      r.t_rate_pk_s = e.t_s;
     }
+  }
+
+  // The first valley after the peak: a local minimum of s * (attitude - initial).
+  const Extremum* valley = nullptr;
+  for (const Extremum& e : attitude.extrema) {
+    const bool minimum_in_direction = s > 0 ? !e.maximum : e.maximum;
+    if (e.t_s > t_extreme && minimum_in_direction) {
+      valley = &e;
+      break;
+    }
+  }
+  if (valley) {
+    r.delta_min_rad = s * (valley->value - initial);
+    r.t_min_s = valley->t_s;
+    r.overshoot = true;
   } else {
-    std::optional<std::size_t> valley;
-    for (std::size_t k = k_ext + 1; k + 1 < n; ++k) {
-      if (d[k] <= d[k - 1] && d[k] < d[k + 1]) {
-        valley = k;
-        break;
+    // No overshoot: ADS-33 takes delta_min = delta_pk. (The end of the record instead would make
+    // delta_min jump by the whole post-peak droop when a small valley disappears, e.g. as a design
+    // variable changes; with this rule delta_min is continuous where the valley vanishes at the peak.)
+    r.delta_min_rad = r.delta_pk_rad;
+    r.t_min_s = r.t_pk_s;
+    if (t_extreme >= attitude.t_end_s) {
+      if (std::abs(attitude.final_slope) > 0.01 * std::abs(r.rate_pk_rad_s)) {
+        r.notes.push_back(fmt::format(
+            "The attitude is still changing at the end of the record ({:.3g} % of the peak rate); a "
+            "longer record may change delta_pk.",
+            100.0 * std::abs(attitude.final_slope) / std::abs(r.rate_pk_rad_s)));
       }
-    }
-    if (valley) {
-      std::vector<double> neg(n);
-      for (std::size_t k = 0; k < n; ++k) neg[k] = -d[k];
-      const Extremum v = RefineMax(t, neg, *valley);
-      r.delta_min_rad = -v.value;
-      r.t_min_s = v.t;
-      r.overshoot = true;
     } else {
-      // No overshoot: ADS-33 takes delta_min = delta_pk. (Using the last sample instead would make
-      // delta_min jump by the whole post-peak droop when a small valley disappears, e.g. as a design
-      // variable changes; with this rule delta_min is continuous where the valley vanishes at the peak.)
-      r.delta_min_rad = r.delta_pk_rad;
-      r.t_min_s = r.t_pk_s;
       r.notes.push_back(fmt::format(
-          "No valley follows the peak (no overshoot): delta_min = delta_pk; the attitude change is {:.4g} "
-          "rad at the end of the record.", d[n - 1]));
+          "No valley follows the peak (no overshoot): delta_min = delta_pk; the attitude change is "
+          "{:.4g} rad at the end of the record.",
+          s * (attitude.final_value - initial)));
     }
   }
   if (r.delta_pk_rad > 0.0) r.quickness_per_s = r.rate_pk_rad_s / r.delta_pk_rad;
@@ -508,15 +416,8 @@ QuicknessResult LinearStepQuickness(const LinearModel& model, int input, int out
   aug.D.resize(2, model.B.cols());
   aug.D.row(0) = model.D.row(output);
   aug.D.row(1) = model.C.row(output) * model.B;
-  const auto response = SimulateLinearResponse(
-      aug, dt_s, RampHoldInput(model.NumInputs(), input, amplitude, 0.0, dt_s, duration_s));
-  const auto rows = response.outputs.rows();
-  std::vector<double> att(static_cast<std::size_t>(rows)), rate(static_cast<std::size_t>(rows));
-  for (Eigen::Index k = 0; k < rows; ++k) {
-    att[static_cast<std::size_t>(k)] = response.outputs(k, 0);
-    rate[static_cast<std::size_t>(k)] = response.outputs(k, 1);
-  }
-  return ComputeQuickness(response.time_s, att, rate, 0.0);
+  const auto extrema = ExtremaOfLinearRampResponse(aug, input, amplitude, 0.0, duration_s, dt_s);
+  return ComputeQuickness(extrema[0], extrema[1], 0.0);
 }
 
 }  // namespace rotorhq::hq

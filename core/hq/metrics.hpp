@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "core/analysis/extrema.hpp"
 #include "core/analysis/frequency_response.hpp"
 #include "core/analysis/linear_model.hpp"
 
@@ -103,23 +104,26 @@ struct QuicknessResult {
   std::vector<std::string> notes;
 };
 
-/// Quickness from a time history: t (s, strictly increasing), attitude (rad) and rate (rad/s), of
-/// equal length >= 3. The direction is the sign of the largest attitude excursion from
-/// `initial_attitude_rad` (default: the first sample). delta_pk is the largest excursion, rate_pk
-/// the largest rate in that direction, delta_min the first local minimum after the peak, or delta_pk
-/// when there is none (no overshoot, as ADS-33 defines it; taking the last sample instead would make
-/// delta_min jump by the post-peak droop where a small valley disappears). Interior extrema are refined by a parabola through the three samples around them, so
-/// the results are smooth in the model parameters; a peak that is a corner (e.g. a rate peak at a
-/// pulse release: its second difference more than 4 times those of its neighbours) is not refined.
-/// Throws std::invalid_argument for malformed input.
-QuicknessResult ComputeQuickness(const std::vector<double>& t_s,
-                                 const std::vector<double>& attitude_rad,
-                                 const std::vector<double>& rate_rad_s,
+/// Quickness from the exactly located extrema of the attitude (rad) and its rate (rad/s) over one
+/// manoeuvre (SimulationOptions::watch, ExtremaOfLinearRampResponse): the one extraction of the
+/// quickness terms for every model. The attitude change is measured from `initial_attitude_rad`
+/// (default: the attitude's initial value); its direction is the sign of its largest excursion (at an
+/// extremum or at the end of the record). delta_pk is that largest excursion, rate_pk the largest rate
+/// in the same direction (at a rate extremum, a corner, or an end of the record), delta_min the attitude
+/// change at the first valley (local minimum in that direction) after the peak, or delta_pk when none
+/// follows (no overshoot, as ADS-33 defines it; taking the end of the record instead would make
+/// delta_min jump by the post-peak droop where a small valley disappears). Because every term is the
+/// value at a root of the signal's derivative (or at a fixed time), it is a smooth function of the
+/// model's parameters wherever the same extremum stays the largest, and its derivative is the
+/// derivative of the signal at that instant (envelope theorem). Throws std::invalid_argument when a
+/// value is not finite.
+QuicknessResult ComputeQuickness(const SignalExtrema& attitude, const SignalExtrema& rate,
                                  std::optional<double> initial_attitude_rad = std::nullopt);
 
 /// Quickness of output `output` (an attitude, rad) of a linear model for an ideal step of
-/// `amplitude` on input `input` at t = 0+, from rest, simulated exactly (first-order hold) for
-/// `duration_s` with step `dt_s`. The rate is the output's derivative C A x + C B u. The initial
+/// `amplitude` on input `input` at t = 0+, from rest, simulated exactly for `duration_s` with samples
+/// every `dt_s`, its extrema located exactly (ExtremaOfLinearRampResponse). The rate is the output's
+/// derivative C A x + C B u. The initial
 /// attitude is 0 (the trim value before the step). Preconditions (std::invalid_argument): valid
 /// model and indices, amplitude != 0, duration_s >= 3 dt_s.
 QuicknessResult LinearStepQuickness(const LinearModel& model, int input, int output,

@@ -58,5 +58,17 @@ j_session=$("$exe" eval --session a1.json --json | python3 -c 'import json,sys; 
 [ "$j_default" != "$j_session" ] || fail "eval --session a1.json gives the default's effort $j_default"
 "$exe" eval --session a1.json 2>/dev/null | grep -q "a1.json" || fail "eval does not name the session it evaluated"
 
+# Every constraint name the error message lists is accepted by gradient --constraint (the hyphenated
+# "closed-loop stability" was refused once).
+listed=$("$exe" gradient --constraint nonsense 2>&1 >/dev/null | sed -n 's/.*known: \(.*\)\./\1/p')
+[ -n "$listed" ] || fail "gradient --constraint nonsense does not list the known constraints"
+IFS=',' read -ra names <<<"$listed"
+for name in "${names[@]}"; do
+  name=${name# }
+  case "$name" in *quickness*) continue ;; esac  # quickness gradients: the methods above
+  timeout 120 "$exe" gradient --constraint "$name" --json >/dev/null 2>"$tmp/err" ||
+    fail "gradient --constraint '$name' is refused: $(head -c 200 "$tmp/err")"
+done
+
 [ "$failures" = 0 ] || { echo "$failures failure(s)"; exit 1; }
 echo "all passed: ${#commands[@]} commands take --session"

@@ -127,17 +127,17 @@ validate_refuses "binary garbage" "$tmp/garbage.json" "is not a text file: it ho
 sed 's/"version": *[0-9]*/"version": 999/' "$good" > future.json
 validate_refuses "future version" "$tmp/future.json" "version 999 was written by a newer rotorhq"
 sed 's/"k_q": 0.3,/"k_q": "0.3",/' "$good" > wrongtype.json
-validate_refuses "wrong type" "$tmp/wrongtype.json" "design.k_q (line 63:12): must be a number, not a string"
+validate_refuses "wrong type" "$tmp/wrongtype.json" "design.k_q (line 70:12): must be a number, not a string"
 sed 's/"k_q": 0.3,/"k_q": 0.3,,/' "$good" > malformed.json
-validate_refuses "malformed JSON" "$tmp/malformed.json" "is not valid JSON at line 63:16"
+validate_refuses "malformed JSON" "$tmp/malformed.json" "is not valid JSON at line 70:16"
 sed 's/"k_q": 0.3,/"k_q": NaN,/' "$good" > nan.json
-validate_refuses "NaN" "$tmp/nan.json" "is not valid JSON at line 63:12"
+validate_refuses "NaN" "$tmp/nan.json" "is not valid JSON at line 70:12"
 sed 's/"k_q": 0.3,/"k_q": 1e999,/' "$good" > huge.json
 validate_refuses "1e999" "$tmp/huge.json" "out of the range of a double"
 sed 's/"blade_inertia_kg_m2": 118.34/"blade_inertia_kg_m2": 1e300/' "$good" > absurd.json
 validate_refuses "absurd value" "$tmp/absurd.json" "aircraft.rotor.blade_inertia_kg_m2"
 sed 's/"k_p": -0.1,/"k_p": 0.5,/' "$good" > bounds.json
-validate_refuses "out of bounds" "$tmp/bounds.json" "design.k_p (line 62:12): design variable k_p = 0.5"
+validate_refuses "out of bounds" "$tmp/bounds.json" "design.k_p (line 69:12): design variable k_p = 0.5"
 sed 's/"radius_m": 4.91,/"radius_m": 100.0,/' "$good" > validator.json
 validate_refuses "aircraft validator" "$tmp/validator.json" "must be between 0.5 and 30 m"
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); del d["optimizer"]; json.dump(d, open(sys.argv[2],"w"), indent=2)' "$good" missing.json

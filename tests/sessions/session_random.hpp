@@ -232,6 +232,21 @@ inline const std::vector<Mutator>& Mutators() {
         [](Session& s, Rng& g) { s.aircraft.fcs.yaw_sensitivity = Near(g, 1.0, 0.5); });
     add("fcs.collective_sensitivity",
         [](Session& s, Rng& g) { s.aircraft.fcs.collective_sensitivity = Near(g, 1.0, 0.5); });
+    add("fcs.roll_u_per_m_s",
+        [](Session& s, Rng& g) { s.aircraft.fcs.roll_u_per_m_s = Near(g, 0.05, 0.5); });
+    add("fcs.roll_v_per_m_s",
+        [](Session& s, Rng& g) { s.aircraft.fcs.roll_v_per_m_s = Near(g, -0.1, 0.5); });
+    add("fcs.pitch_u_per_m_s",
+        [](Session& s, Rng& g) { s.aircraft.fcs.pitch_u_per_m_s = Near(g, 0.03, 0.5); });
+    add("fcs.pitch_v_per_m_s",
+        [](Session& s, Rng& g) { s.aircraft.fcs.pitch_v_per_m_s = Near(g, 0.01, 0.5); });
+    add("fcs.roll_theta1s_per_s2",
+        [](Session& s, Rng& g) { s.aircraft.fcs.roll_theta1s_per_s2 = Near(g, -49.44, 0.5); });
+    add("fcs.pitch_theta1c_per_s2",
+        [](Session& s, Rng& g) { s.aircraft.fcs.pitch_theta1c_per_s2 = Near(g, -13.25, 0.5); });
+    add("fcs.velocity_compensation_fraction", [](Session& s, Rng& g) {
+      s.aircraft.fcs.velocity_compensation_fraction = Near(g, 0.8, 0.2);
+    });
     // Environment.
     add("environment.air_density_kg_m3",
         [](Session& s, Rng& g) { s.aircraft.environment.air_density_kg_m3 = Near(g, 1.225, 0.3); });

@@ -178,15 +178,17 @@ TEST(LowOrderOverlay, CurvesAreTheGradientsModel) {
     EXPECT_NE(ov->roll.label.find(std::string(ToString(m))), std::string::npos) << ov->roll.label;
     ASSERT_FALSE(ov->roll.t_s.empty()) << ov->roll.note;
     const hq::QuicknessResult q =
-        hq::ComputeQuickness(ov->roll.t_s, ov->roll.attitude_rad, ov->roll.rate_rad_s, 0.0);
+        hq::ComputeQuickness(ExtremaFromSamples(ov->roll.t_s, ov->roll.attitude_rad),
+                             ExtremaFromSamples(ov->roll.t_s, ov->roll.rate_rad_s), 0.0);
     const LowOrderPoint lp =
         LowOrderChartPoint(ev->linearization.closed_loop, m, LegOf(kRollQuickness), p,
                            GradientOptions{}, std::nullopt);
     ASSERT_TRUE(lp.ok) << lp.message;
     ASSERT_TRUE(q.quickness_per_s);
-    // Same model, same input, same 5 ms step: equal up to rounding.
-    EXPECT_NEAR(q.delta_min_rad, lp.point.x, 1e-9 * std::max(1.0, std::abs(lp.point.x)));
-    EXPECT_NEAR(*q.quickness_per_s, lp.point.y, 1e-9 * std::max(1.0, lp.point.y));
+    // Same model, same input: the curves' sampled extrema (parabolic, O(dt^3)) agree with the
+    // gradient's exact ones to well below what another model would give.
+    EXPECT_NEAR(q.delta_min_rad, lp.point.x, 1e-5 * std::max(1.0, std::abs(lp.point.x)));
+    EXPECT_NEAR(*q.quickness_per_s, lp.point.y, 1e-5 * std::max(1.0, lp.point.y));
     EXPECT_EQ(ov->roll.swashplate_rad.empty(),
               m != GradientMethod::kSs10);  // only a condensed model has one
   }
@@ -196,14 +198,16 @@ TEST(LowOrderOverlay, AModelThatCannotBeFormedIsANoteNotCurves) {
   Problem p;
   p.charts = testing::BuiltInCharts();
   OptimizerSettings st;
-  st.roll_quickness_gradient = st.pitch_quickness_gradient = GradientMethod::kSs14;
-  const auto ov = MakeLowOrderOverlay()->Compute(p, *testing::DefaultEvaluation(), st);
+  st.roll_quickness_gradient = st.pitch_quickness_gradient = GradientMethod::kSs4;
+  // A closed loop whose roll rate diverges: its condensation is unstable (as in
+  // GradientAtDefault.UnstableCondensedModelIsAReportedFailure).
+  Evaluation ev = *testing::DefaultEvaluation();
+  ev.linearization.closed_loop.A(kP, kP) += 60.0;
+  const auto ov = MakeLowOrderOverlay()->Compute(p, ev, st);
   ASSERT_TRUE(ov);
-  const LowOrderPoint lp = LowOrderChartPoint(
-      testing::DefaultEvaluation()->linearization.closed_loop, GradientMethod::kSs14,
-      LegOf(kRollQuickness), p, GradientOptions{}, std::nullopt);
-  // ss14 is unstable at the default design (GradientAtDefault.UnstableCondensedModelIsAReportedFailure):
-  // the overlay draws no curves and says why.
+  const LowOrderPoint lp = LowOrderChartPoint(ev.linearization.closed_loop, GradientMethod::kSs4,
+                                              LegOf(kRollQuickness), p, GradientOptions{}, std::nullopt);
+  // The overlay draws no curves and says why.
   ASSERT_FALSE(lp.ok);
   EXPECT_TRUE(ov->roll.t_s.empty());
   EXPECT_NE(ov->roll.note.find("unstable"), std::string::npos) << ov->roll.note;

@@ -18,7 +18,7 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 constexpr std::array<const char*, kNumConstraints> kShortNames = {
     "roll quickness", "pitch quickness", "roll bandwidth", "pitch bandwidth", "flap coll stab",
     "flap regr stab", "flap prog stab",  "flap diff stab", "lag coll stab",   "lag regr stab",
-    "lag prog stab",  "lag diff stab",   "closed loop"};
+    "lag prog stab",  "lag diff stab",   "closed loop",     "roll att hold",  "pitch att hold"};
 
 std::string ShortTitle(const hq::Chart& c) {
   std::string axis(hq::ToString(c.axis));
@@ -145,6 +145,13 @@ std::vector<ConstraintRow> ConstraintRows(const Problem& problem, const Evaluati
                               FormatFixed(ce.point.y * chart.y.display_per_unit, 3),
                               chart.y.display_unit);
       }
+    } else if (kind == ConstraintKind::kAttitudeHold) {
+      r.unit = std::string(1, '-');
+      r.gradient.assign("fd");
+      const hq::AttitudeHoldResult& h = idx == kRollAttitudeHold ? ev.roll_hold : ev.pitch_hold;
+      r.value_text = h.t_reach_s ? fmt::format("{}-{} % held", FormatFixed(100.0 * h.min_ratio, 0),
+                                               FormatFixed(100.0 * h.max_ratio, 0))
+                                 : std::string("not reached");
     } else {
       r.unit = "1/s";
       r.gradient.assign("fd");

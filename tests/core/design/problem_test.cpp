@@ -65,6 +65,32 @@ TEST(Problem, DefaultDesignIsFeasibleWithEveryConstraint) {
   EXPECT_NEAR(ev.constraints[kLagRegressiveStability].value, -0.2344 + 0.05, 0.02);
 }
 
+// The FCS is attitude command / attitude hold in roll and pitch at the default design: the linear
+// criterion holds, and the full nonlinear model holds a 1 deg and a 10 deg command within 10 % for 6 s.
+TEST(Problem, DefaultDesignHoldsAttitudeInRollAndPitch) {
+  const Evaluation& ev = DefaultEvaluation();
+  ASSERT_TRUE(ev.ok()) << ev.message;
+  EXPECT_TRUE(ev.roll_hold.holds) << ev.roll_hold.summary;
+  EXPECT_TRUE(ev.pitch_hold.holds) << ev.pitch_hold.summary;
+  EXPECT_TRUE(ev.constraints[kRollAttitudeHold].feasible);
+  EXPECT_DOUBLE_EQ(ev.constraints[kPitchAttitudeHold].value, ev.pitch_hold.margin);
+  const ModelParameters m = BuildModelParameters(DefaultProblem().aircraft, DefaultDesign());
+  SimulationOptions o;
+  o.duration_s = 6.0;
+  o.relative_tolerance = 1e-8;
+  for (int axis : {kLateral, kLongitudinal}) {
+    const int att = axis == kLateral ? kPhi : kTheta;
+    for (double deg : {1.0, 10.0}) {
+      const double amp = deg * std::numbers::pi / 180.0;
+      const SimulationResult r =
+          SimulateNonlinear(m, ev.trim, {{axis, amp, 0.0, 0.2}}, o, &ev.linearization.closed_loop.A);
+      ASSERT_TRUE(r.ok()) << r.message;
+      const double held = r.states(r.states.rows() - 1, att) - ev.trim.state[att];
+      EXPECT_NEAR(held / amp, 1.0, 0.1) << (axis == kLateral ? "roll " : "pitch ") << deg << " deg";
+    }
+  }
+}
+
 TEST(Problem, SlowerCommandModelsCutTheEffortAndStayFeasible) {
   // What an optimizer can exploit: the default design is not at an optimum.
   Design d = DefaultDesign();

@@ -3,153 +3,209 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/analysis/simulate.hpp"
 #include "core/hq/metrics.hpp"
 
 namespace rotorhq::hq {
 namespace {
 
-struct History {
-  std::vector<double> t, att, rate;
-};
-
-// First-order rate model p' = (K u - p)/T, phi' = p, for a pulse u = 1 on [0, tp], sampled at dt.
-History RatePulse(double k, double tc, double tp, double dt, double t_end) {
-  History h;
-  const double p_tp = k * (1.0 - std::exp(-tp / tc));
-  for (int i = 0; i * dt <= t_end + 1e-12; ++i) {
-    const double t = i * dt;
-    double p, phi;
-    if (t <= tp) {
-      p = k * (1.0 - std::exp(-t / tc));
-      phi = k * (t - tc * (1.0 - std::exp(-t / tc)));
-    } else {
-      p = p_tp * std::exp(-(t - tp) / tc);
-      phi = k * tp - p_tp * tc * std::exp(-(t - tp) / tc);
-    }
-    h.t.push_back(t);
-    h.att.push_back(phi);
-    h.rate.push_back(p);
-  }
-  return h;
-}
-
-TEST(Quickness, FirstOrderRateModelPulseMatchesClosedForm) {
-  // rate_pk = K (1 - e^(-tp/T)) at the pulse release (a corner: must not be "refined");
-  // delta_pk = final attitude = K tp - p(tp) T e^(-(t_end - tp)/T); no overshoot, delta_min =
-  // delta_pk.
-  const double k = 0.8, tc = 0.4, tp = 0.5, dt = 0.01, t_end = 8.0;
-  const History h = RatePulse(k, tc, tp, dt, t_end);
-  const auto r = ComputeQuickness(h.t, h.att, h.rate);
-  const double rate_pk = k * (1.0 - std::exp(-tp / tc));
-  const double delta_pk = k * tp - rate_pk * tc * std::exp(-(t_end - tp) / tc);
-  EXPECT_NEAR(r.rate_pk_rad_s, rate_pk, 1e-12);
-  EXPECT_NEAR(r.t_rate_pk_s, tp, 1e-12);
-  EXPECT_NEAR(r.delta_pk_rad, delta_pk, 1e-12);
-  EXPECT_NEAR(r.delta_min_rad, delta_pk, 1e-12);
-  EXPECT_FALSE(r.overshoot);
-  ASSERT_TRUE(r.quickness_per_s);
-  EXPECT_NEAR(*r.quickness_per_s, rate_pk / delta_pk, 1e-12);
-  // In the long-record limit: (1 - e^(-tp/T)) / tp.
-  EXPECT_NEAR(*r.quickness_per_s, (1.0 - std::exp(-tp / tc)) / tp, 1e-6);
-  EXPECT_EQ(r.direction, 1);
-}
-
-// Second-order attitude step response with overshoot, sampled from the closed form.
-History SecondOrderStep(double wn, double zeta, double amp, double dt, double t_end) {
-  History h;
-  const double wd = wn * std::sqrt(1 - zeta * zeta);
-  for (int i = 0; i * dt <= t_end + 1e-12; ++i) {
-    const double t = i * dt;
-    const double e = std::exp(-zeta * wn * t);
-    h.t.push_back(t);
-    h.att.push_back(
-        amp * (1 - e * (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t))));
-    h.rate.push_back(amp * wn / std::sqrt(1 - zeta * zeta) * e * std::sin(wd * t));
-  }
-  return h;
-}
-
+// Second-order attitude response phi/u = wn^2 / (s^2 + 2 zeta wn s + wn^2) to a step of amp, and its
+// closed-form extrema: the first peak at pi/wd, the first valley at 2 pi/wd, the rate peak where the
+// acceleration vanishes, at atan(r/zeta)/wd.
 struct SecondOrderTruth {
-  double delta_pk, delta_min, rate_pk, t_pk, t_min;
+  double delta_pk, delta_min, rate_pk, t_pk, t_min, t_rate_pk;
 };
 
 SecondOrderTruth Truth(double wn, double zeta, double amp) {
-  const double r = std::sqrt(1 - zeta * zeta), wd = wn * r;
+  const double r = std::sqrt(1 - zeta * zeta), wd = wn * r, pi = std::numbers::pi;
   const double tr = std::atan(r / zeta) / wd;
-  return {amp * (1 + std::exp(-zeta * std::acos(-1.0) / r)),
-          amp * (1 - std::exp(-2 * zeta * std::acos(-1.0) / r)),
-          amp * wn * std::exp(-zeta * wn * tr), std::acos(-1.0) / wd, 2 * std::acos(-1.0) / wd};
+  return {amp * (1 + std::exp(-zeta * pi / r)),
+          amp * (1 - std::exp(-2 * zeta * pi / r)),
+          amp * wn / r * std::exp(-zeta * wn * tr) * std::sin(wd * tr),
+          pi / wd,
+          2 * pi / wd,
+          tr};
+}
+
+LinearModel SecondOrder(double wn, double zeta) {
+  LinearModel m;
+  m.A = (Eigen::MatrixXd(2, 2) << 0, 1, -wn * wn, -2 * zeta * wn).finished();
+  m.B = (Eigen::MatrixXd(2, 1) << 0, wn * wn).finished();
+  m.C = Eigen::MatrixXd::Identity(2, 2);  // attitude, rate
+  m.D = Eigen::MatrixXd::Zero(2, 1);
+  return m;
+}
+
+// The extrema of the closed form, as a simulation would report them over [0, t_end].
+SignalExtrema ClosedFormExtrema(double wn, double zeta, double amp, double t_end, bool rate) {
+  const double r = std::sqrt(1 - zeta * zeta), wd = wn * r;
+  auto att = [&](double t) {
+    return amp * (1 - std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta / r * std::sin(wd * t)));
+  };
+  auto rt = [&](double t) { return amp * wn / r * std::exp(-zeta * wn * t) * std::sin(wd * t); };
+  SignalExtrema e;
+  const double t0 = rate ? std::atan(r / zeta) / wd : 0.0;
+  for (int k = 1; t0 + (k - (rate ? 1 : 0)) * std::numbers::pi / wd <= t_end; ++k) {
+    const double t = t0 + (k - (rate ? 1 : 0)) * std::numbers::pi / wd;
+    if (t <= 0) continue;
+    e.extrema.push_back({t, rate ? rt(t) : att(t), (k % 2 == 1), false});
+  }
+  e.final_value = rate ? rt(t_end) : att(t_end);
+  e.t_end_s = t_end;
+  return e;
+}
+
+TEST(Quickness, OvershootingSecondOrderResponseFromItsExtrema) {
+  const double wn = 4.0, zeta = 0.35, amp = 0.3;
+  const auto r = ComputeQuickness(ClosedFormExtrema(wn, zeta, amp, 6.0, false),
+                                  ClosedFormExtrema(wn, zeta, amp, 6.0, true));
+  const SecondOrderTruth truth = Truth(wn, zeta, amp);
+  EXPECT_NEAR(r.delta_pk_rad, truth.delta_pk, 1e-15);
+  EXPECT_NEAR(r.delta_min_rad, truth.delta_min, 1e-15);
+  EXPECT_NEAR(r.rate_pk_rad_s, truth.rate_pk, 1e-14);
+  EXPECT_NEAR(r.t_pk_s, truth.t_pk, 1e-15);
+  EXPECT_NEAR(r.t_min_s, truth.t_min, 1e-15);
+  EXPECT_TRUE(r.overshoot);
+  EXPECT_NEAR(*r.quickness_per_s, truth.rate_pk / truth.delta_pk, 1e-14);
 }
 
 // A peak inside the record followed by a monotone droop (no valley): delta_min = delta_pk at the
 // peak's time, not the attitude at the end of the record.
 TEST(Quickness, InteriorPeakWithoutValleyTakesDeltaMinAtThePeak) {
-  std::vector<double> t, att, rate;
-  const double dt = 0.01;
-  for (int i = 0; i <= 400; ++i) {
-    const double ti = i * dt;
-    // Rises as 1 - cos up to 0.2 rad at t = 1 s, then droops monotonically to 0.15 rad.
-    const double a = ti <= 1.0 ? 0.1 * (1.0 - std::cos(std::numbers::pi * ti))
-                               : 0.15 + 0.05 * std::exp(-(ti - 1.0));
-    const double r = ti <= 1.0 ? 0.1 * std::numbers::pi * std::sin(std::numbers::pi * ti)
-                               : -0.05 * std::exp(-(ti - 1.0));
-    t.push_back(ti);
-    att.push_back(a);
-    rate.push_back(r);
-  }
-  const auto q = ComputeQuickness(t, att, rate);
-  EXPECT_NEAR(q.delta_pk_rad, 0.2, 1e-6);
-  EXPECT_NEAR(q.t_pk_s, 1.0, 0.011);
+  SignalExtrema att, rate;
+  att.extrema = {{1.0, 0.2, true, false}};
+  att.final_value = 0.15;
+  att.t_end_s = 4.0;
+  rate.extrema = {{0.5, 0.1 * std::numbers::pi, true, false}};
+  rate.final_value = -0.002;
+  rate.t_end_s = 4.0;
+  const auto q = ComputeQuickness(att, rate);
+  EXPECT_DOUBLE_EQ(q.delta_pk_rad, 0.2);
+  EXPECT_DOUBLE_EQ(q.t_pk_s, 1.0);
   EXPECT_FALSE(q.overshoot);
   EXPECT_DOUBLE_EQ(q.delta_min_rad, q.delta_pk_rad);
   EXPECT_DOUBLE_EQ(q.t_min_s, q.t_pk_s);
-  EXPECT_GT(q.delta_min_rad, att.back() + 0.04);  // not the final attitude
+  EXPECT_DOUBLE_EQ(q.rate_pk_rad_s, 0.1 * std::numbers::pi);
 }
 
-TEST(Quickness, OvershootingSecondOrderResponse) {
-  const double wn = 4.0, zeta = 0.35, amp = 0.3, dt = 0.01;
-  const History h = SecondOrderStep(wn, zeta, amp, dt, 6.0);
-  const auto r = ComputeQuickness(h.t, h.att, h.rate);
-  const SecondOrderTruth truth = Truth(wn, zeta, amp);
-  // Parabolic refinement: errors O(dt^3), far below those of picking the nearest sample (~1e-4).
-  EXPECT_NEAR(r.delta_pk_rad, truth.delta_pk, 1e-6 * amp);
-  EXPECT_NEAR(r.delta_min_rad, truth.delta_min, 1e-6 * amp);
-  EXPECT_NEAR(r.rate_pk_rad_s, truth.rate_pk, 1e-5 * truth.rate_pk);  // nearest sample: 2e-4
-  EXPECT_NEAR(r.t_pk_s, truth.t_pk, 1e-3);
-  EXPECT_NEAR(r.t_min_s, truth.t_min, 1e-3);
-  EXPECT_TRUE(r.overshoot);
-  EXPECT_NEAR(*r.quickness_per_s, truth.rate_pk / truth.delta_pk, 1e-5);
-}
-
-TEST(Quickness, NegativeStepIsSymmetric) {
-  const History h = SecondOrderStep(4.0, 0.35, 0.3, 0.01, 6.0);
-  History neg = h;
-  for (double& x : neg.att) x = -x + 0.1;  // also a non-zero trim attitude
-  for (double& x : neg.rate) x = -x;
-  const auto pos = ComputeQuickness(h.t, h.att, h.rate);
-  const auto r = ComputeQuickness(neg.t, neg.att, neg.rate);
+TEST(Quickness, NegativeChangeIsSymmetric) {
+  const double wn = 4.0, zeta = 0.35, amp = 0.3, trim = 0.1;
+  SignalExtrema a = ClosedFormExtrema(wn, zeta, amp, 6.0, false);
+  SignalExtrema q = ClosedFormExtrema(wn, zeta, amp, 6.0, true);
+  const auto pos = ComputeQuickness(a, q);
+  for (auto* s : {&a, &q}) {
+    for (auto& e : s->extrema) {
+      e.value = -e.value;
+      e.maximum = !e.maximum;
+    }
+    s->final_value = -s->final_value;
+  }
+  for (auto& e : a.extrema) e.value += trim;  // and a non-zero trim attitude
+  a.final_value += trim;
+  a.initial_value = trim;
+  const auto r = ComputeQuickness(a, q, trim);
   EXPECT_EQ(r.direction, -1);
-  EXPECT_NEAR(r.delta_pk_rad, pos.delta_pk_rad, 1e-14);
-  EXPECT_NEAR(r.delta_min_rad, pos.delta_min_rad, 1e-14);
-  EXPECT_NEAR(r.rate_pk_rad_s, pos.rate_pk_rad_s, 1e-14);
-  EXPECT_NEAR(*r.quickness_per_s, *pos.quickness_per_s, 1e-12);
+  EXPECT_NEAR(r.delta_pk_rad, pos.delta_pk_rad, 1e-15);
+  EXPECT_NEAR(r.delta_min_rad, pos.delta_min_rad, 1e-15);
+  EXPECT_NEAR(r.rate_pk_rad_s, pos.rate_pk_rad_s, 1e-15);
+  EXPECT_NEAR(*r.quickness_per_s, *pos.quickness_per_s, 1e-14);
+}
+
+// CVODE's root finding (SimulationOptions::watch) on a system with a known peak time: the first
+// peak of the step response at pi / wd, recovered to 1e-9 s; every term to the integration accuracy.
+TEST(Quickness, RootFindingRecoversTheKnownPeakTimeOfASecondOrderSystem) {
+  const double wn = 4.0, zeta = 0.35, amp = 0.3;
+  const LinearModel m = SecondOrder(wn, zeta);
+  SimulationOptions o;
+  o.duration_s = 6.0;
+  o.sample_rate_hz = 20;  // coarse samples: the extrema do not depend on them
+  o.relative_tolerance = 1e-12;
+  o.absolute_tolerance_scale = 1e-4;
+  o.watch = {WatchedSignal::State(0, 2), WatchedSignal::State(1, 2)};
+  const SimulationResult sim = SimulateLinear(m, {{0, amp, 0.0, 0.0}}, o);
+  ASSERT_TRUE(sim.ok()) << sim.message;
+  ASSERT_EQ(sim.extrema.size(), 2u);
+  const auto r = ComputeQuickness(sim.extrema[0], sim.extrema[1], 0.0);
+  const SecondOrderTruth truth = Truth(wn, zeta, amp);
+  EXPECT_NEAR(r.t_pk_s, truth.t_pk, 1e-9);
+  EXPECT_NEAR(r.t_min_s, truth.t_min, 1e-9);
+  EXPECT_NEAR(r.t_rate_pk_s, truth.t_rate_pk, 1e-9);
+  EXPECT_NEAR(r.delta_pk_rad, truth.delta_pk, 1e-10);
+  EXPECT_NEAR(r.delta_min_rad, truth.delta_min, 1e-10);
+  EXPECT_NEAR(r.rate_pk_rad_s, truth.rate_pk, 1e-10);
+  EXPECT_TRUE(r.overshoot);
+}
+
+// The exact solution of a linear model (ExtremaOfLinearRampResponse) locates them to rounding.
+TEST(Quickness, ExactLinearResponseRecoversTheKnownPeakTime) {
+  const double wn = 4.0, zeta = 0.35, amp = 0.3;
+  const auto e = ExtremaOfLinearRampResponse(SecondOrder(wn, zeta), 0, amp, 0.0, 6.0, 0.005);
+  const auto r = ComputeQuickness(e[0], e[1], 0.0);
+  const SecondOrderTruth truth = Truth(wn, zeta, amp);
+  EXPECT_NEAR(r.t_pk_s, truth.t_pk, 1e-12);
+  EXPECT_NEAR(r.t_min_s, truth.t_min, 1e-12);
+  EXPECT_NEAR(r.t_rate_pk_s, truth.t_rate_pk, 1e-12);
+  EXPECT_NEAR(r.delta_pk_rad, truth.delta_pk, 1e-13);
+  EXPECT_NEAR(r.delta_min_rad, truth.delta_min, 1e-13);
+  EXPECT_NEAR(r.rate_pk_rad_s, truth.rate_pk, 1e-13);
+}
+
+// A rate peak at the end of the input ramp is a corner (the rate's derivative jumps there), for the
+// integrator's root finding and the exact solution alike: phi/u = K/(T s + 1) under a ramp of length
+// Tr, phi' = (K A/Tr)(1 - e^(-t/T)) rises until Tr and decays after it.
+TEST(Quickness, RatePeakAtTheRampCornerIsFoundByBothExtractions) {
+  const double k = 0.8, tc = 0.4, amp = 0.2, tr = 0.2;
+  LinearModel m;
+  m.A = Eigen::MatrixXd::Constant(1, 1, -1.0 / tc);
+  m.B = Eigen::MatrixXd::Constant(1, 1, k / tc);
+  m.C = (Eigen::MatrixXd(2, 1) << 1.0, -1.0 / tc).finished();  // attitude, its rate
+  m.D = (Eigen::MatrixXd(2, 1) << 0.0, k / tc).finished();
+  const double rate_pk = k * amp / tr * (1.0 - std::exp(-tr / tc));
+  const auto exact = ExtremaOfLinearRampResponse(m, 0, amp, tr, 4.0, 0.005);
+  const auto q1 = ComputeQuickness(exact[0], exact[1], 0.0);
+  EXPECT_NEAR(q1.rate_pk_rad_s, rate_pk, 1e-13);
+  EXPECT_NEAR(q1.t_rate_pk_s, tr, 1e-12);
+  ASSERT_FALSE(exact[1].extrema.empty());
+  EXPECT_TRUE(exact[1].extrema.front().corner);
+
+  SimulationOptions o;
+  o.duration_s = 4.0;
+  o.relative_tolerance = 1e-12;
+  o.absolute_tolerance_scale = 1e-4;
+  WatchedSignal rate;
+  rate.state_weights = m.C.row(1);
+  rate.input_weights = m.D.row(1);
+  o.watch = {WatchedSignal::State(0, 1), rate};
+  const SimulationResult sim = SimulateLinear(m, {{0, amp, 0.0, tr}}, o);
+  ASSERT_TRUE(sim.ok()) << sim.message;
+  const auto q2 = ComputeQuickness(sim.extrema[0], sim.extrema[1], 0.0);
+  EXPECT_NEAR(q2.rate_pk_rad_s, rate_pk, 1e-9);
+  EXPECT_NEAR(q2.t_rate_pk_s, tr, 1e-12);
+  EXPECT_NEAR(q2.delta_pk_rad, q1.delta_pk_rad, 1e-9);
 }
 
 TEST(Quickness, SmoothInTheResponseParameters) {
-  // d(quickness)/d(wn) by central differences agrees with the closed form's derivative (a
-  // sample-picking peak would make this derivative jump).
+  // d(quickness)/d(wn) by central differences of the root-finding extraction agrees with the
+  // closed form's (a sample-picking peak would make this derivative jump).
   auto q = [](double wn) {
-    const History h = SecondOrderStep(wn, 0.35, 0.3, 0.01, 6.0);
-    return *ComputeQuickness(h.t, h.att, h.rate).quickness_per_s;
+    SimulationOptions o;
+    o.duration_s = 6.0;
+    o.relative_tolerance = 1e-12;
+    o.absolute_tolerance_scale = 1e-4;
+    o.watch = {WatchedSignal::State(0, 2), WatchedSignal::State(1, 2)};
+    const SimulationResult sim = SimulateLinear(SecondOrder(wn, 0.35), {{0, 0.3, 0.0, 0.0}}, o);
+    return *ComputeQuickness(sim.extrema[0], sim.extrema[1], 0.0).quickness_per_s;
   };
   auto q_true = [](double wn) {
     const SecondOrderTruth t = Truth(wn, 0.35, 0.3);
     return t.rate_pk / t.delta_pk;
   };
-  const double wn = 4.0, h = 1e-4;
-  const double fd = (q(wn + h) - q(wn - h)) / (2 * h);
-  const double exact = (q_true(wn + h) - q_true(wn - h)) / (2 * h);
-  EXPECT_NEAR(fd, exact, 1e-3 * std::abs(exact));
+  const double wn = 4.0;
+  const double exact = (q_true(wn + 1e-4) - q_true(wn - 1e-4)) / 2e-4;
+  for (double h : {1e-2, 1e-3, 1e-4}) {
+    const double fd = (q(wn + h) - q(wn - h)) / (2 * h);
+    EXPECT_NEAR(fd, exact, 1e-5 * std::abs(exact)) << "step " << h;
+  }
 }
 
 TEST(Quickness, LinearStepOfAFirstOrderAttitudeModel) {
@@ -172,26 +228,25 @@ TEST(Quickness, LinearStepOfAFirstOrderAttitudeModel) {
 
 TEST(Quickness, LinearStepOfASecondOrderModelMatchesTheClosedForm) {
   const double wn = 4.0, zeta = 0.35, amp = 0.3;
-  LinearModel m;
-  m.A = (Eigen::MatrixXd(2, 2) << 0, 1, -wn * wn, -2 * zeta * wn).finished();
-  m.B = (Eigen::MatrixXd(2, 1) << 0, wn * wn).finished();
-  m.C = (Eigen::MatrixXd(1, 2) << 1, 0).finished();
-  m.D = Eigen::MatrixXd::Zero(1, 1);
+  LinearModel m = SecondOrder(wn, zeta);
+  m.C = m.C.topRows(1).eval();
+  m.D = m.D.topRows(1).eval();
   const auto r = LinearStepQuickness(m, 0, 0, amp, 6.0, 0.005);
   const SecondOrderTruth truth = Truth(wn, zeta, amp);
-  EXPECT_NEAR(r.delta_pk_rad, truth.delta_pk, 1e-7);
-  EXPECT_NEAR(r.delta_min_rad, truth.delta_min, 1e-7);
-  EXPECT_NEAR(r.rate_pk_rad_s, truth.rate_pk, 1e-6);
+  EXPECT_NEAR(r.delta_pk_rad, truth.delta_pk, 1e-13);
+  EXPECT_NEAR(r.delta_min_rad, truth.delta_min, 1e-13);
+  EXPECT_NEAR(r.rate_pk_rad_s, truth.rate_pk, 1e-13);
 }
 
 TEST(Quickness, UndefinedAndMalformed) {
-  const std::vector<double> t = {0, 1, 2}, z = {0, 0, 0};
-  const auto r = ComputeQuickness(t, z, z);
+  SignalExtrema still;
+  still.t_end_s = 2.0;
+  const auto r = ComputeQuickness(still, still);
   EXPECT_FALSE(r.quickness_per_s);
   ASSERT_FALSE(r.notes.empty());
-  EXPECT_THROW(ComputeQuickness(t, {0, 1}, z), std::invalid_argument);
-  EXPECT_THROW(ComputeQuickness({0, 0, 1}, z, z), std::invalid_argument);
-  EXPECT_THROW(ComputeQuickness({0, 1}, {0, 1}, {0, 1}), std::invalid_argument);
+  SignalExtrema bad = still;
+  bad.final_value = std::nan("");
+  EXPECT_THROW(ComputeQuickness(bad, still), std::invalid_argument);
 }
 
 }  // namespace
