@@ -1,5 +1,6 @@
-// Benchmarks of the flight-dynamics core (issue 2 targets on a 2-core machine: one RHS < 20 us, trim
-// < 30 ms, linearization < 10 ms, a 6 s nonlinear roll-step manoeuvre < 50 ms).
+// Benchmarks of the flight-dynamics core (issue 2 targets on a 2-core machine: one RHS < 20 us,
+// trim < 30 ms, linearization < 10 ms, a 6 s nonlinear roll-step manoeuvre < 50 ms), the cost of
+// locating the quickness extrema exactly, and the attitude-hold check.
 #include <benchmark/benchmark.h>
 
 #include <numbers>
@@ -7,6 +8,7 @@
 #include "core/analysis/linearize.hpp"
 #include "core/analysis/simulate.hpp"
 #include "core/analysis/trim.hpp"
+#include "core/hq/response_type.hpp"
 #include "core/model/helicopter.hpp"
 
 namespace rotorhq {
@@ -53,6 +55,33 @@ void BM_RollStep6s(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(SimulateNonlinear(s.m, s.trim, in, o, &s.lin.closed_loop.A));
 }
 BENCHMARK(BM_RollStep6s)->Unit(benchmark::kMillisecond);
+
+// The problem's roll manoeuvre (4 s, 200 Hz, relative tolerance 1e-8) without and with the exact
+// location of the quickness extrema by CVODE's root finding: the price of exact extrema.
+void BM_RollManeuver(benchmark::State& state) {
+  const auto& s = S();
+  SimulationOptions o;
+  o.duration_s = 4.0;
+  o.sample_rate_hz = 200.0;
+  o.relative_tolerance = 1e-8;
+  if (state.range(0)) {
+    o.watch = {WatchedSignal::State(kPhi, kNumStates), WatchedSignal::State(kP, kNumStates)};
+  }
+  state.SetLabel(state.range(0) ? "with root finding" : "samples only");
+  const std::vector<StepInput> in = {{kLateral, 20.0 * std::numbers::pi / 180, 0.0, 0.2}};
+  for (auto _ : state)
+    benchmark::DoNotOptimize(SimulateNonlinear(s.m, s.trim, in, o, &s.lin.closed_loop.A));
+}
+BENCHMARK(BM_RollManeuver)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The response-type check of one axis on the 34-state closed loop.
+void BM_AttitudeHold(benchmark::State& state) {
+  const auto& s = S();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(hq::CheckAttitudeHold(s.lin.closed_loop, kLateral, kPhi, kPhiCmd));
+  }
+}
+BENCHMARK(BM_AttitudeHold)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace rotorhq

@@ -20,7 +20,10 @@ int ParseConstraintName(const std::string& text) {
   // closed_loop_stability and "Closed loop stability" are the same constraint).
   auto normal = [](std::string_view s) {
     std::string t;
-    for (char ch : s) t += (ch == '-' || ch == '_') ? ' ' : static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    for (char ch : s)
+      t += (ch == '-' || ch == '_')
+               ? ' '
+               : static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
     return t;
   };
   std::string t = normal(text);
@@ -123,7 +126,9 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
     Json j;
     j["method"] = "linearization";
     j["constraint"] = std::string(ConstraintNames()[static_cast<std::size_t>(constraint)]);
-    j["note"] = "bandwidth, stability and attitude-hold constraints are differenced from the perturbed linearizations; --method applies to quickness constraints";
+    j["note"] =
+        "bandwidth, stability and attitude-hold constraints are differenced from the perturbed "
+        "linearizations; --method applies to quickness constraints";
     j["g"] = base.constraints[static_cast<std::size_t>(constraint)].value;
     j["components"] = Json::array();
     for (int i = 0; i < kNumDesignVariables; ++i) {

@@ -7,8 +7,8 @@
 
 namespace rotorhq {
 
-/// A root of h in [a, b], given h(a) = fa and h(b) = fb of opposite sign (or zero); converges to the
-/// floating-point resolution of the root (at most 200 iterations).
+/// A root of h in [a, b], given h(a) = fa and h(b) = fb of opposite sign (or zero); converges to
+/// the floating-point resolution of the root (at most 200 iterations).
 double BrentRoot(const std::function<double(double)>& h, double a, double b, double fa, double fb);
 
 }  // namespace rotorhq

@@ -130,6 +130,7 @@ CvodeIntegrator::CvodeIntegrator(Rhs rhs, double t0, const Eigen::VectorXd& y0, 
 CvodeIntegrator::~CvodeIntegrator() = default;
 
 bool CvodeIntegrator::SetStopTime(double t) {
+  stop_time_ = t;
   const int flag = CVodeSetStopTime(impl_->mem, t);
   if (flag < 0) {
     error_ = fmt::format("CVodeSetStopTime failed (flag {}): {}", flag, impl_->cvode_message);
@@ -142,18 +143,20 @@ void CvodeIntegrator::SetRootFunctions(int n_roots, RootFunctions g) {
   Impl& I = *impl_;
   I.roots = std::move(g);
   I.n_roots = n_roots;
-  Check(CVodeRootInit(I.mem, n_roots, n_roots > 0 ? &CvodeCallbacks::Root : nullptr), "CVodeRootInit",
-        I.cvode_message);
+  Check(CVodeRootInit(I.mem, n_roots, n_roots > 0 ? &CvodeCallbacks::Root : nullptr),
+        "CVodeRootInit", I.cvode_message);
 }
 
 void CvodeIntegrator::Restart(double t, const Eigen::VectorXd& y) {
   Impl& I = *impl_;
-  if (y.size() != I.n) throw std::invalid_argument("CVODE: the restart state does not match the state size.");
+  if (y.size() != I.n)
+    throw std::invalid_argument("CVODE: the restart state does not match the state size.");
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(I.y), I.n) = y;
   Check(CVodeReInit(I.mem, t, I.y), "CVodeReInit", I.cvode_message);
   // CVODE 6.4 keeps a stop time across CVodeReInit (and has no CVodeClearStopTime): move it out of
   // the way; the caller sets the next one.
   Check(CVodeSetStopTime(I.mem, std::numeric_limits<double>::max()), "CVodeSetStopTime");
+  stop_time_ = std::numeric_limits<double>::max();
   t_reached_ = t;
 }
 
@@ -162,9 +165,26 @@ bool CvodeIntegrator::AdvanceTo(double t_out, Eigen::VectorXd& y) {
   double t_reached = 0.0;
   int flag = CV_SUCCESS;
   roots_found_.clear();
-  do {
-    flag = CVode(I.mem, t_out, I.y, &t_reached, CV_NORMAL);
-  } while (flag == CV_TSTOP_RETURN && t_reached < t_out);
+  for (int recoveries = 0;; ++recoveries) {
+    do {
+      flag = CVode(I.mem, t_out, I.y, &t_reached, CV_NORMAL);
+    } while (flag == CV_TSTOP_RETURN && t_reached < t_out);
+    // A root function that stays exactly zero just after a root it returned (a signal whose
+    // derivative vanishes on an interval) makes CVODE refuse to go on ("Root found at and very near
+    // t"). Restart at the current point: CVODE's start-up check then holds such a function inactive
+    // until it leaves zero.
+    if (flag != CV_ILL_INPUT || I.n_roots == 0 || recoveries >= 8 ||
+        I.cvode_message.find("very near") == std::string::npos) {
+      break;
+    }
+    // Restart at the point last returned (the root): CVODE's internal time may already lie beyond
+    // it.
+    const double t_back = t_reached_;
+    if (CVodeGetDky(I.mem, t_back, 0, I.y) < 0) break;
+    if (CVodeReInit(I.mem, t_back, I.y) < 0) break;
+    CVodeSetStopTime(I.mem, stop_time_ > t_back ? stop_time_ : std::numeric_limits<double>::max());
+    I.cvode_message.clear();
+  }
   t_reached_ = t_reached;
   if (flag == CV_ROOT_RETURN) {
     roots_found_.assign(static_cast<std::size_t>(I.n_roots), 0);

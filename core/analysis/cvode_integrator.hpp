@@ -6,7 +6,6 @@
 /// never lets an exception escape into C.
 
 #include <Eigen/Dense>
-
 #include <functional>
 #include <memory>
 #include <optional>
@@ -46,9 +45,9 @@ class CvodeIntegrator {
   CvodeIntegrator(const CvodeIntegrator&) = delete;
   CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
 
-  /// Integrates to t_out (CV_NORMAL, interpolated output). Returns false on failure; LastError() says why.
-  /// With root functions set, it stops early at a root (RootFound() then lists them); call it again with
-  /// the same t_out to go on.
+  /// Integrates to t_out (CV_NORMAL, interpolated output). Returns false on failure; LastError()
+  /// says why. With root functions set, it stops early at a root (RootFound() then lists them);
+  /// call it again with the same t_out to go on.
   bool AdvanceTo(double t_out, Eigen::VectorXd& y);
   /// Time reached by the last AdvanceTo (t_out, or the root's time when it stopped at a root).
   double TimeReached() const { return t_reached_; }
@@ -62,8 +61,8 @@ class CvodeIntegrator {
   /// After an AdvanceTo that stopped at a root: per root function 0 (no crossing), +1 (g rising
   /// through zero) or -1 (falling); empty when the last AdvanceTo did not stop at a root.
   const std::vector<int>& RootFound() const { return roots_found_; }
-  /// Restarts the integration at (t, y) with the same options and root functions (CVodeReInit): used
-  /// at input corners, where the right-hand side's derivative and the root functions may jump.
+  /// Restarts the integration at (t, y) with the same options and root functions (CVodeReInit):
+  /// used at input corners, where the right-hand side's derivative and the root functions may jump.
   void Restart(double t, const Eigen::VectorXd& y);
   /// Forbid CVODE to step past t (an input corner); cleared automatically once reached.
   bool SetStopTime(double t);
@@ -79,6 +78,7 @@ class CvodeIntegrator {
   std::string error_;
   std::string callback_error_;
   double t_reached_ = 0.0;
+  double stop_time_ = 0.0;  // the last stop time set (re-applied after a recovery restart)
   std::vector<int> roots_found_;
   friend struct CvodeCallbacks;
 };

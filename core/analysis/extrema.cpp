@@ -8,13 +8,14 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/analysis/brent.hpp"
+#include "core/analysis/linear_response.hpp"
 
 namespace rotorhq {
 
 WatchedSignal WatchedSignal::State(int index, int num_states) {
   if (index < 0 || index >= num_states) {
-    throw std::invalid_argument(
-        fmt::format("WatchedSignal: state {} is out of range (the model has {}).", index, num_states));
+    throw std::invalid_argument(fmt::format(
+        "WatchedSignal: state {} is out of range (the model has {}).", index, num_states));
   }
   WatchedSignal s;
   s.state_weights = Eigen::RowVectorXd::Zero(num_states);
@@ -60,26 +61,29 @@ std::vector<SignalExtrema> ExtremaOfLinearRampResponse(const LinearModel& model,
   };
   auto slope_on = [&](long k) { return k < ramp_steps ? slope : 0.0; };
 
-  // The exact solution over one interval of constant input slope: z = [x; u; u'] evolves as z' = M z
-  // with M = [[A, B, 0], [0, 0, I], [0, 0, 0]]; outputs and their derivatives are rows acting on z.
+  // The exact solution over one interval of constant input slope: z = [x; u; u'] evolves as z' = M
+  // z with M = [[A, B, 0], [0, 0, I], [0, 0, 0]]; outputs and their derivatives are rows acting on
+  // z.
   const Eigen::Index nz = n + 2 * nu;
   Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(nz, nz);
   aug.topLeftCorner(n, n) = model.A;
   aug.block(0, n, n, nu) = model.B;
   aug.block(n, n + nu, nu, nu).setIdentity();
   const Eigen::MatrixXd step = (aug * dt_s).exp();
-  Eigen::MatrixXd out_rows = Eigen::MatrixXd::Zero(ny, nz), slope_rows = Eigen::MatrixXd::Zero(ny, nz);
+  Eigen::MatrixXd out_rows = Eigen::MatrixXd::Zero(ny, nz),
+                  slope_rows = Eigen::MatrixXd::Zero(ny, nz);
   out_rows.leftCols(n) = model.C;
   out_rows.middleCols(n, nu) = model.D;
   slope_rows.leftCols(n) = model.C * model.A;
   slope_rows.middleCols(n, nu) = model.C * model.B;
   slope_rows.rightCols(nu) = model.D;
   auto at = [&](const Eigen::VectorXd& z0, double tau) -> Eigen::VectorXd {
-    return (aug * tau).exp() * z0;
+    return PropagateExactly(aug, z0, tau);
   };
 
   std::vector<SignalExtrema> out(static_cast<std::size_t>(ny));
-  // At rest before the input; at 0+ the input has its first value (ramp: 0; ideal step: the amplitude).
+  // At rest before the input; at 0+ the input has its first value (ramp: 0; ideal step: the
+  // amplitude).
   Eigen::VectorXd z = Eigen::VectorXd::Zero(nz), z1(nz), d_prev(ny), d1(ny), d_right(ny);
   z[n + input] = ramp_steps == 0 ? amplitude : 0.0;
   z[n + nu + input] = slope_on(0);
@@ -100,8 +104,8 @@ std::vector<SignalExtrema> ExtremaOfLinearRampResponse(const LinearModel& model,
       out[static_cast<std::size_t>(i)].extrema.push_back(
           {t0 + tau, out_rows.row(i).dot(at(z, tau)), kind > 0, false});
     }
-    // The next interval: the input slope changes at a ramp corner, where the derivative of an output
-    // with a direct input term jumps; a jump through zero is a corner extremum.
+    // The next interval: the input slope changes at a ramp corner, where the derivative of an
+    // output with a direct input term jumps; a jump through zero is a corner extremum.
     const long next = k + 1;
     z.swap(z1);
     z[n + input] = u_at_sample(next);
@@ -153,8 +157,9 @@ SignalExtrema ExtremaFromSamples(const std::vector<double>& t, const std::vector
     if (!std::isfinite(t[k]) || !std::isfinite(y[k]))
       throw std::invalid_argument(fmt::format("Sample {} of the signal is not finite.", k));
     if (k > 0 && !(t[k] > t[k - 1]))
-      throw std::invalid_argument(fmt::format(
-          "Time must be strictly increasing, but sample {} is at {} s after {} s.", k, t[k], t[k - 1]));
+      throw std::invalid_argument(
+          fmt::format("Time must be strictly increasing, but sample {} is at {} s after {} s.", k,
+                      t[k], t[k - 1]));
   }
   SignalExtrema e;
   e.initial_value = y[0];

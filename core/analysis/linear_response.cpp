@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -110,6 +111,30 @@ Eigen::MatrixXd RampHoldInput(int num_inputs, int input, double amplitude, doubl
         (ramp_time_s <= 0.0 || t >= ramp_time_s) ? amplitude : amplitude * t / ramp_time_s;
   }
   return u;
+}
+
+Eigen::VectorXd PropagateExactly(const Eigen::MatrixXd& M, const Eigen::VectorXd& z, double tau) {
+  if (M.rows() != M.cols() || M.rows() != z.size() || !(tau >= 0.0) || !std::isfinite(tau)) {
+    throw std::invalid_argument(
+        "PropagateExactly: M must be square, z of its size, tau >= 0 and finite.");
+  }
+  if (tau == 0.0) return z;
+  const double norm = M.cwiseAbs().colwise().sum().maxCoeff() * tau;
+  const int substeps = std::max(1, static_cast<int>(std::ceil(norm / 0.5)));
+  const double h = tau / substeps;
+  Eigen::VectorXd x = z, term(z.size()), next(z.size());
+  for (int s = 0; s < substeps; ++s) {
+    term = x;
+    Eigen::VectorXd sum = x;
+    for (int k = 1; k <= 40; ++k) {
+      next.noalias() = M * term;
+      term = next * (h / k);
+      sum += term;
+      if (term.cwiseAbs().maxCoeff() <= 1e-17 * sum.cwiseAbs().maxCoeff()) break;
+    }
+    x = sum;
+  }
+  return x;
 }
 
 }  // namespace rotorhq

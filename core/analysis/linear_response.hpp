@@ -60,4 +60,11 @@ LinearResponse SimulateLinearResponse(const LinearModel& model, double dt_s,
 Eigen::MatrixXd RampHoldInput(int num_inputs, int input, double amplitude, double ramp_time_s,
                               double dt_s, double duration_s);
 
+/// exp(M tau) z for a small dense M, to rounding: the Taylor series applied to the vector (only
+/// matrix-vector products), over as many equal sub-steps as make |M tau|_1 per sub-step at most
+/// 0.5. Much cheaper than forming exp(M tau) when one vector is propagated to many times (root
+/// finding inside a sampling interval). Preconditions: M square, z of its size, tau >= 0 and
+/// finite.
+Eigen::VectorXd PropagateExactly(const Eigen::MatrixXd& M, const Eigen::VectorXd& z, double tau);
+
 }  // namespace rotorhq

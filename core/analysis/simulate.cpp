@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <optional>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "core/analysis/cvode_integrator.hpp"
@@ -86,11 +86,19 @@ class ExtremaRecorder {
   using InputAt = std::function<Eigen::VectorXd(double)>;
   ExtremaRecorder(const std::vector<WatchedSignal>& watch, CvodeIntegrator::Rhs rhs, InputAt u_at,
                   const std::vector<StepInput>& inputs, int num_states, int num_inputs)
-      : watch_(watch), rhs_(std::move(rhs)), u_at_(std::move(u_at)), inputs_(inputs),
-        n_(num_states), nu_(num_inputs), ydot_(num_states), extrema_(watch.size()) {
+      : watch_(watch),
+        rhs_(std::move(rhs)),
+        u_at_(std::move(u_at)),
+        inputs_(inputs),
+        n_(num_states),
+        nu_(num_inputs),
+        ydot_(num_states),
+        extrema_(watch.size()) {
     for (const auto& w : watch_) {
-      if (w.state_weights.size() != n_ || (w.input_weights.size() != 0 && w.input_weights.size() != nu_)) {
-        throw std::invalid_argument("a watched signal's weights do not match the model's states and inputs.");
+      if (w.state_weights.size() != n_ ||
+          (w.input_weights.size() != 0 && w.input_weights.size() != nu_)) {
+        throw std::invalid_argument(
+            "a watched signal's weights do not match the model's states and inputs.");
       }
     }
   }
@@ -103,8 +111,11 @@ class ExtremaRecorder {
     return false;
   }
   // The input slopes of the interval that begins at t (right limit).
-  void EnterInterval(double t, double t_next) { du_ = InputSlopes(inputs_, 0.5 * (t + t_next), nu_); }
-  int Derivatives(double t, const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Ref<Eigen::VectorXd> g) {
+  void EnterInterval(double t, double t_next) {
+    du_ = InputSlopes(inputs_, 0.5 * (t + t_next), nu_);
+  }
+  int Derivatives(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
+                  Eigen::Ref<Eigen::VectorXd> g) {
     const int flag = rhs_(t, y, ydot_);
     if (flag != 0) return flag;
     for (int i = 0; i < size(); ++i) {
@@ -121,7 +132,8 @@ class ExtremaRecorder {
     extrema_[static_cast<std::size_t>(i)].extrema.push_back({t, Value(i, t, y), maximum, corner});
   }
   void Begin(double t, const Eigen::VectorXd& y) {
-    for (int i = 0; i < size(); ++i) extrema_[static_cast<std::size_t>(i)].initial_value = Value(i, t, y);
+    for (int i = 0; i < size(); ++i)
+      extrema_[static_cast<std::size_t>(i)].initial_value = Value(i, t, y);
   }
   void End(double t, const Eigen::VectorXd& y) {
     Eigen::VectorXd g(size());
@@ -146,7 +158,8 @@ class ExtremaRecorder {
 };
 
 // Shared driver: integrates `rhs` from y0, samples at the output rate, records via `record`; with
-// watched signals, locates their extrema by root finding and restarts the integration at input corners.
+// watched signals, locates their extrema by root finding and restarts the integration at input
+// corners.
 template <typename Record>
 SimulationResult Drive(CvodeIntegrator::Rhs rhs, const Eigen::VectorXd& y0, const CvodeOptions& cv,
                        const std::vector<StepInput>& inputs, const SimulationOptions& options,
@@ -157,21 +170,22 @@ SimulationResult Drive(CvodeIntegrator::Rhs rhs, const Eigen::VectorXd& y0, cons
   result.time_s.reserve(static_cast<std::size_t>(samples));
   std::optional<ExtremaRecorder> watch;
   if (!options.watch.empty()) {
-    watch.emplace(options.watch, rhs, std::move(u_at), inputs, static_cast<int>(y0.size()), num_inputs);
+    watch.emplace(options.watch, rhs, std::move(u_at), inputs, static_cast<int>(y0.size()),
+                  num_inputs);
   }
   CvodeIntegrator integ(std::move(rhs), 0.0, y0, cv);
   const std::vector<double> corners = Corners(inputs, options.duration_s);
   std::size_t next_corner = 0;
   auto interval_end = [&](double t) {
-    return next_corner < corners.size() ? corners[next_corner] : std::max(t, options.duration_s) + 1.0;
+    return next_corner < corners.size() ? corners[next_corner]
+                                        : std::max(t, options.duration_s) + 1.0;
   };
   if (watch) {
     // Without direct input terms the derivatives are continuous across corners: one interval.
     watch->EnterInterval(0.0, interval_end(0.0));
-    integ.SetRootFunctions(watch->size(), [&](double t, const Eigen::Ref<const Eigen::VectorXd>& y,
-                                              Eigen::Ref<Eigen::VectorXd> g) {
-      return watch->Derivatives(t, y, g);
-    });
+    integ.SetRootFunctions(
+        watch->size(), [&](double t, const Eigen::Ref<const Eigen::VectorXd>& y,
+                           Eigen::Ref<Eigen::VectorXd> g) { return watch->Derivatives(t, y, g); });
     watch->Begin(0.0, y0);
   }
   // Advances to t_out, recording every root on the way.
@@ -201,8 +215,8 @@ SimulationResult Drive(CvodeIntegrator::Rhs rhs, const Eigen::VectorXd& y0, cons
         }
         ++next_corner;
         if (watch && watch->HasInputTerms()) {
-          // The signals' derivatives jump here (u' changes): a jump through zero is an extremum, and
-          // the integration restarts so that root finding sees the new interval's derivatives.
+          // The signals' derivatives jump here (u' changes): a jump through zero is an extremum,
+          // and the integration restarts so that root finding sees the new interval's derivatives.
           Eigen::VectorXd left(watch->size()), right(watch->size());
           const bool ok_left = watch->Derivatives(tc, y, left) == 0;
           watch->EnterInterval(tc, interval_end(tc));

@@ -5,7 +5,6 @@
 /// at a fixed rate. Numerical failure is a status with a message, never a crash or a silent NaN.
 
 #include <Eigen/Dense>
-
 #include <functional>
 #include <string>
 #include <vector>
@@ -41,7 +40,8 @@ struct SimulationOptions {
   std::function<bool(double t_s)> progress;
   /// Signals whose local extrema are located exactly by CVODE's root finding on their derivatives
   /// (SimulationResult::extrema); the integration restarts at input corners when any are watched.
-  /// Nonlinear model: weights on the 34 states and the 4 pilot inputs; linear: its states and inputs.
+  /// Nonlinear model: weights on the 34 states and the 4 pilot inputs; linear: its states and
+  /// inputs.
   std::vector<WatchedSignal> watch;
   void Validate() const;
 };

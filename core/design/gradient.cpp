@@ -86,7 +86,8 @@ const PerturbedDesign::Nonlinear& PerturbationSet::NonlinearRun(PerturbedDesign&
       r.message = sim.message;
     } else {
       const int att = input == kLateral ? kPhi : kTheta;
-      const hq::QuicknessResult q = hq::ComputeQuickness(sim.extrema[0], sim.extrema[1], p.trim.state[att]);
+      const hq::QuicknessResult q =
+          hq::ComputeQuickness(sim.extrema[0], sim.extrema[1], p.trim.state[att]);
       r.effort = ManeuverControlEffort(sim, p.trim, problem_.settings.objective);
       if (q.quickness_per_s) {
         r.ok = true;
@@ -283,7 +284,8 @@ LowOrderPoint LowOrderChartPoint(const LinearModel& cl, GradientMethod method, c
         return out;
       }
     }
-    const auto extrema = ExtremaOfLinearRampResponse(reduced, input, amp, ms.ramp_s, ms.duration_s, o.low_order_dt_s);
+    const auto extrema = ExtremaOfLinearRampResponse(reduced, input, amp, ms.ramp_s, ms.duration_s,
+                                                     o.low_order_dt_s);
     out.point = PointFromExtrema(extrema, &out.ok, &out.message);
   } catch (const std::invalid_argument& e) {
     out.ok = false;
@@ -461,7 +463,9 @@ bool AddFiniteDifferenceGradients(PerturbationSet& set, ProblemGradient& pg, boo
     const auto holds = AttitudeHolds(cl);
     for (auto [index, k] : {std::pair{kRollAttitudeHold, 0}, std::pair{kPitchAttitudeHold, 1}}) {
       pg.constraints[static_cast<std::size_t>(index)][ii] =
-          (holds[static_cast<std::size_t>(k)].margin - base.constraints[static_cast<std::size_t>(index)].value) / p.step;
+          (holds[static_cast<std::size_t>(k)].margin -
+           base.constraints[static_cast<std::size_t>(index)].value) /
+          p.step;
     }
     if (!with_effort) continue;
     if (nonlinear_objective) {

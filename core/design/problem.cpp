@@ -46,22 +46,21 @@ void ConstraintSettings::Validate() const {
 }
 
 const std::array<std::string_view, kNumConstraints>& ConstraintNames() {
-  static const std::array<std::string_view, kNumConstraints> names = {
-      "roll quickness",
-      "pitch quickness",
-      "roll bandwidth",
-      "pitch bandwidth",
-      "flap collective stability",
-      "flap regressive stability",
-      "flap progressive stability",
-      "flap differential stability",
-      "lag collective stability",
-      "lag regressive stability",
-      "lag progressive stability",
-      "lag differential stability",
-      "closed-loop stability",
-      "roll attitude hold",
-      "pitch attitude hold"};
+  static const std::array<std::string_view, kNumConstraints> names = {"roll quickness",
+                                                                      "pitch quickness",
+                                                                      "roll bandwidth",
+                                                                      "pitch bandwidth",
+                                                                      "flap collective stability",
+                                                                      "flap regressive stability",
+                                                                      "flap progressive stability",
+                                                                      "flap differential stability",
+                                                                      "lag collective stability",
+                                                                      "lag regressive stability",
+                                                                      "lag progressive stability",
+                                                                      "lag differential stability",
+                                                                      "closed-loop stability",
+                                                                      "roll attitude hold",
+                                                                      "pitch attitude hold"};
   return names;
 }
 
@@ -323,7 +322,8 @@ Evaluation Evaluate(const Problem& problem, const Design& design, const Evaluate
       ev.message = fmt::format("{} manoeuvre: {}", leg.axis == kLateral ? "roll" : "pitch", r.message);
       return finish();
     }
-    leg.out->quickness = hq::ComputeQuickness(r.extrema[0], r.extrema[1], ev.trim.state[leg.attitude]);
+    leg.out->quickness =
+        hq::ComputeQuickness(r.extrema[0], r.extrema[1], ev.trim.state[leg.attitude]);
     leg.out->control_effort = ManeuverControlEffort(r, ev.trim, s.objective);
     const auto& q = leg.out->quickness;
     if (q.quickness_per_s) {

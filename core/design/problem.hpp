@@ -89,7 +89,13 @@ enum ConstraintIndex : int {
   kNumConstraints
 };
 
-enum class ConstraintKind { kQuickness, kBandwidth, kRotorStability, kClosedLoopStability, kAttitudeHold };
+enum class ConstraintKind {
+  kQuickness,
+  kBandwidth,
+  kRotorStability,
+  kClosedLoopStability,
+  kAttitudeHold
+};
 
 /// Names of the constraints ("roll quickness", "lag regressive stability", ...).
 const std::array<std::string_view, kNumConstraints>& ConstraintNames();
@@ -170,8 +176,8 @@ ChartEvaluation PlaceOnChart(const hq::Chart& chart, hq::ChartPoint point);
 /// of the result corresponds to constraint kFlapCollectiveStability + i.
 std::vector<ConstraintValue> StabilityConstraints(const std::vector<Mode>& modes, const ConstraintSettings& s);
 
-/// The response type of the roll and pitch axes of a closed loop (hq::CheckAttitudeHold on phi / phi_m
-/// for the lateral input, theta / theta_m for the longitudinal one).
+/// The response type of the roll and pitch axes of a closed loop (hq::CheckAttitudeHold on phi /
+/// phi_m for the lateral input, theta / theta_m for the longitudinal one).
 std::array<hq::AttitudeHoldResult, 2> AttitudeHolds(const LinearModel& closed_loop);
 
 /// Constraint kRollAttitudeHold or kPitchAttitudeHold: g = the hold margin (<= 0 when the attitude
@@ -181,8 +187,9 @@ ConstraintValue AttitudeHoldConstraint(int index, const hq::AttitudeHoldResult& 
 /// The pilot input of manoeuvre `axis` (kLateral for roll, kLongitudinal for pitch).
 StepInput ManeuverInput(const ManeuverSettings& s, int axis);
 
-/// The signals whose extrema give a manoeuvre's quickness (the attitude, then its body rate: phi, p for
-/// kLateral; theta, q for kLongitudinal), for SimulationOptions::watch and hq::ComputeQuickness.
+/// The signals whose extrema give a manoeuvre's quickness (the attitude, then its body rate: phi, p
+/// for kLateral; theta, q for kLongitudinal), for SimulationOptions::watch and
+/// hq::ComputeQuickness.
 std::vector<WatchedSignal> QuicknessSignals(int axis);
 
 /// CVODE options of the manoeuvres: their duration, sample rate and relative tolerance.

@@ -1,7 +1,5 @@
 #include "core/hq/metrics.hpp"
 
-#include "core/analysis/brent.hpp"
-
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -10,6 +8,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "core/analysis/brent.hpp"
 #include "core/analysis/linear_response.hpp"
 
 namespace rotorhq::hq {
@@ -307,7 +306,8 @@ BandwidthResult ComputeBandwidth(const FrequencyResponse& s, ResponseType type) 
 QuicknessResult ComputeQuickness(const SignalExtrema& attitude, const SignalExtrema& rate,
                                  std::optional<double> initial_attitude_rad) {
   auto finite = [](const SignalExtrema& s) {
-    if (!std::isfinite(s.initial_value) || !std::isfinite(s.final_value) || !std::isfinite(s.t_end_s))
+    if (!std::isfinite(s.initial_value) || !std::isfinite(s.final_value) ||
+        !std::isfinite(s.t_end_s))
       return false;
     for (const Extremum& e : s.extrema)
       if (!std::isfinite(e.t_s) || !std::isfinite(e.value)) return false;
@@ -365,15 +365,17 @@ QuicknessResult ComputeQuickness(const SignalExtrema& attitude, const SignalExtr
   } else {
     // No overshoot: ADS-33 takes delta_min = delta_pk. (The end of the record instead would make
     // delta_min jump by the whole post-peak droop when a small valley disappears, e.g. as a design
-    // variable changes; with this rule delta_min is continuous where the valley vanishes at the peak.)
+    // variable changes; with this rule delta_min is continuous where the valley vanishes at the
+    // peak.)
     r.delta_min_rad = r.delta_pk_rad;
     r.t_min_s = r.t_pk_s;
     if (t_extreme >= attitude.t_end_s) {
       if (std::abs(attitude.final_slope) > 0.01 * std::abs(r.rate_pk_rad_s)) {
-        r.notes.push_back(fmt::format(
-            "The attitude is still changing at the end of the record ({:.3g} % of the peak rate); a "
-            "longer record may change delta_pk.",
-            100.0 * std::abs(attitude.final_slope) / std::abs(r.rate_pk_rad_s)));
+        r.notes.push_back(
+            fmt::format("The attitude is still changing at the end of the record ({:.3g} % of the "
+                        "peak rate); a "
+                        "longer record may change delta_pk.",
+                        100.0 * std::abs(attitude.final_slope) / std::abs(r.rate_pk_rad_s)));
       }
     } else {
       r.notes.push_back(fmt::format(

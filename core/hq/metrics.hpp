@@ -107,25 +107,25 @@ struct QuicknessResult {
 /// Quickness from the exactly located extrema of the attitude (rad) and its rate (rad/s) over one
 /// manoeuvre (SimulationOptions::watch, ExtremaOfLinearRampResponse): the one extraction of the
 /// quickness terms for every model. The attitude change is measured from `initial_attitude_rad`
-/// (default: the attitude's initial value); its direction is the sign of its largest excursion (at an
-/// extremum or at the end of the record). delta_pk is that largest excursion, rate_pk the largest rate
-/// in the same direction (at a rate extremum, a corner, or an end of the record), delta_min the attitude
-/// change at the first valley (local minimum in that direction) after the peak, or delta_pk when none
-/// follows (no overshoot, as ADS-33 defines it; taking the end of the record instead would make
-/// delta_min jump by the post-peak droop where a small valley disappears). Because every term is the
-/// value at a root of the signal's derivative (or at a fixed time), it is a smooth function of the
-/// model's parameters wherever the same extremum stays the largest, and its derivative is the
-/// derivative of the signal at that instant (envelope theorem). Throws std::invalid_argument when a
-/// value is not finite.
+/// (default: the attitude's initial value); its direction is the sign of its largest excursion (at
+/// an extremum or at the end of the record). delta_pk is that largest excursion, rate_pk the
+/// largest rate in the same direction (at a rate extremum, a corner, or an end of the record),
+/// delta_min the attitude change at the first valley (local minimum in that direction) after the
+/// peak, or delta_pk when none follows (no overshoot, as ADS-33 defines it; taking the end of the
+/// record instead would make delta_min jump by the post-peak droop where a small valley
+/// disappears). Because every term is the value at a root of the signal's derivative (or at a fixed
+/// time), it is a smooth function of the model's parameters wherever the same extremum stays the
+/// largest, and its derivative is the derivative of the signal at that instant (envelope theorem).
+/// Throws std::invalid_argument when a value is not finite.
 QuicknessResult ComputeQuickness(const SignalExtrema& attitude, const SignalExtrema& rate,
                                  std::optional<double> initial_attitude_rad = std::nullopt);
 
 /// Quickness of output `output` (an attitude, rad) of a linear model for an ideal step of
-/// `amplitude` on input `input` at t = 0+, from rest, simulated exactly for `duration_s` with samples
-/// every `dt_s`, its extrema located exactly (ExtremaOfLinearRampResponse). The rate is the output's
-/// derivative C A x + C B u. The initial
-/// attitude is 0 (the trim value before the step). Preconditions (std::invalid_argument): valid
-/// model and indices, amplitude != 0, duration_s >= 3 dt_s.
+/// `amplitude` on input `input` at t = 0+, from rest, simulated exactly for `duration_s` with
+/// samples every `dt_s`, its extrema located exactly (ExtremaOfLinearRampResponse). The rate is the
+/// output's derivative C A x + C B u. The initial attitude is 0 (the trim value before the step).
+/// Preconditions (std::invalid_argument): valid model and indices, amplitude != 0, duration_s >= 3
+/// dt_s.
 QuicknessResult LinearStepQuickness(const LinearModel& model, int input, int output,
                                     double amplitude, double duration_s, double dt_s = 0.005);
 

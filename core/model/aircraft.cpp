@@ -50,8 +50,11 @@ void ValidateAircraft(const Aircraft& a) {
   Require(c.yaw_command_pole_rad_s > 0.0, "fcs.yaw_command_pole_rad_s must be positive");
   Require(c.velocity_compensation_fraction >= 0.0 && c.velocity_compensation_fraction <= 1.5,
           "fcs.velocity_compensation_fraction must be between 0 and 1.5");
-  Require(c.roll_control_per_s2 * c.pitch_control_per_s2 - c.roll_theta1s_per_s2 * c.pitch_theta1c_per_s2 < 0.0,
-          "fcs.roll_theta1s_per_s2 and fcs.pitch_theta1c_per_s2 make the cyclic control matrix singular or "
+  Require(c.roll_control_per_s2 * c.pitch_control_per_s2 -
+                  c.roll_theta1s_per_s2 * c.pitch_theta1c_per_s2 <
+              0.0,
+          "fcs.roll_theta1s_per_s2 and fcs.pitch_theta1c_per_s2 make the cyclic control matrix "
+          "singular or "
           "reverse it (L_theta1c M_theta1s - L_theta1s M_theta1c must stay negative)");
   Require(a.environment.air_density_kg_m3 > 0.1 && a.environment.air_density_kg_m3 < 2.0, "environment.air_density_kg_m3 must be between 0.1 and 2");
   Require(a.environment.gravity_m_s2 > 1.0 && a.environment.gravity_m_s2 < 30.0, "environment.gravity_m_s2 must be between 1 and 30");

@@ -66,25 +66,28 @@ struct FcsParameters {
   double yaw_damping_per_s = -0.389;        ///< N_r
   double yaw_control_per_s2 = -15.195;      ///< N_theta0TR (more tail-rotor pitch yaws nose left)
   double yaw_command_pole_rad_s = 2.5;      ///< first-order yaw-rate command model with heading hold
-  /// Velocity compensation that makes the roll and pitch axes attitude command / attitude hold (ACAH).
-  /// Without it the sway and surge velocities that build up while a bank or pitch attitude is held
-  /// (the aircraft accelerates at g tan(phi); this model has no fuselage drag) roll and pitch it back
-  /// through the dihedral effect L_v and the speed stability M_u, against the proportional attitude
-  /// feedback: the attitude washes out. The FCS cancels those moments of its model of the baseline
-  /// aircraft (quasi-static 6-DOF bare airframe, like L_p above) with both cyclics at once:
-  ///   [L_theta1c L_theta1s; M_theta1c M_theta1s] [dtheta1c; dtheta1s] = -[L_u L_v; M_u M_v] [du; dv].
-  /// scaled by velocity_compensation_fraction. Units rad/s^2 per m/s (velocities) and rad/s^2 per rad
-  /// (the cross-control derivatives).
-  double roll_u_per_m_s = -0.01575;         ///< L_u
-  double roll_v_per_m_s = -0.2268;          ///< L_v (dihedral effect)
-  double pitch_u_per_m_s = 0.04687;         ///< M_u (speed stability)
-  double pitch_v_per_m_s = -0.006960;       ///< M_v
-  double roll_theta1s_per_s2 = -49.44;      ///< L_theta1s (cross-control)
-  double pitch_theta1c_per_s2 = -13.25;     ///< M_theta1c (cross-control)
-  /// Share of the velocity moments cancelled. Full cancellation (1) makes the sway mode divergent: the
-  /// cyclic that cancels the dihedral moment tilts the thrust toward the sideslip, which accelerates
-  /// the sideslip. 0.8 leaves a fifth of the speed stability and dihedral effect, which keeps the surge
-  /// and sway modes stable, and still holds attitude (README "Flight control system").
+  /// Velocity compensation that makes the roll and pitch axes attitude command / attitude hold
+  /// (ACAH). Without it the sway and surge velocities that build up while a bank or pitch attitude
+  /// is held (the aircraft accelerates at g tan(phi); this model has no fuselage drag) roll and
+  /// pitch it back through the dihedral effect L_v and the speed stability M_u, against the
+  /// proportional attitude feedback: the attitude washes out. The FCS cancels those moments of its
+  /// model of the baseline aircraft (quasi-static 6-DOF bare airframe, like L_p above) with both
+  /// cyclics at once:
+  ///   [L_theta1c L_theta1s; M_theta1c M_theta1s] [dtheta1c; dtheta1s] = -[L_u L_v; M_u M_v] [du;
+  ///   dv].
+  /// scaled by velocity_compensation_fraction. Units rad/s^2 per m/s (velocities) and rad/s^2 per
+  /// rad (the cross-control derivatives).
+  double roll_u_per_m_s = -0.01575;      ///< L_u
+  double roll_v_per_m_s = -0.2268;       ///< L_v (dihedral effect)
+  double pitch_u_per_m_s = 0.04687;      ///< M_u (speed stability)
+  double pitch_v_per_m_s = -0.006960;    ///< M_v
+  double roll_theta1s_per_s2 = -49.44;   ///< L_theta1s (cross-control)
+  double pitch_theta1c_per_s2 = -13.25;  ///< M_theta1c (cross-control)
+  /// Share of the velocity moments cancelled. Full cancellation (1) makes the sway mode divergent:
+  /// the cyclic that cancels the dihedral moment tilts the thrust toward the sideslip, which
+  /// accelerates the sideslip. 0.8 leaves a fifth of the speed stability and dihedral effect, which
+  /// keeps the surge and sway modes stable, and still holds attitude (README "Flight control
+  /// system").
   double velocity_compensation_fraction = 0.8;
   /// Command sensitivities: the pilot's lateral/longitudinal inputs are attitude commands (rad per rad),
   /// the pedal a yaw-rate command (rad/s per rad/s), the collective goes straight to theta0.

@@ -23,15 +23,18 @@ FcsOutput EvaluateFcs(const ModelParameters& m, const TrimReference& ref, const 
   const double dphi = x[kPhi] - ref.phi_rad;
   const double dtheta = x[kTheta] - ref.theta_rad;
   const double dpsi = x[kPsi] - ref.psi_rad;
-  // Velocity compensation: the cyclic pair that cancels the baseline's velocity moments (2x2 solve).
+  // Velocity compensation: the cyclic pair that cancels the baseline's velocity moments (2x2
+  // solve).
   const double du = x[kU] - ref.u_m_s, dv = x[kV] - ref.v_m_s;
   const double f = p.velocity_compensation_fraction;
   const double roll_moment = f * (p.roll_u_per_m_s * du + p.roll_v_per_m_s * dv);
   const double pitch_moment = f * (p.pitch_u_per_m_s * du + p.pitch_v_per_m_s * dv);
   const double det = p.roll_control_per_s2 * p.pitch_control_per_s2 -
                      p.roll_theta1s_per_s2 * p.pitch_theta1c_per_s2;
-  const double comp_1c = -(p.pitch_control_per_s2 * roll_moment - p.roll_theta1s_per_s2 * pitch_moment) / det;
-  const double comp_1s = -(p.roll_control_per_s2 * pitch_moment - p.pitch_theta1c_per_s2 * roll_moment) / det;
+  const double comp_1c =
+      -(p.pitch_control_per_s2 * roll_moment - p.roll_theta1s_per_s2 * pitch_moment) / det;
+  const double comp_1s =
+      -(p.roll_control_per_s2 * pitch_moment - p.pitch_theta1c_per_s2 * roll_moment) / det;
   out.controls.theta1c = ref.controls.theta1c +
                          (p_m_dot - p.roll_damping_per_s * p_m) / p.roll_control_per_s2 +
                          d.k_phi() * (phi_m - dphi) + d.k_p() * (p_m - x[kP]) + comp_1c;

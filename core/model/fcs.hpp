@@ -1,14 +1,17 @@
 #pragma once
 /// \file
 /// Model-following flight control system (ADOCS-like), six states (helicopter-model.md section 5):
-/// per axis a command model gives the desired attitude and rate; an inverse of a first-order rate model
-/// of the baseline aircraft gives the feed-forward control; feedback acts on the model-following errors.
+/// per axis a command model gives the desired attitude and rate; an inverse of a first-order rate
+/// model of the baseline aircraft gives the feed-forward control; feedback acts on the
+/// model-following errors.
 ///   roll:  phi_m'' = a1 a2 (K_phi d_lat - phi_m) - (a1 + a2) phi_m'     (a2 = a1, linked)
-///          theta1c = theta1c_trim + (p_m' - L_p p_m) / L_theta1c + k_phi (phi_m - dphi) + k_p (p_m - p)
+///          theta1c = theta1c_trim + (p_m' - L_p p_m) / L_theta1c + k_phi (phi_m - dphi) + k_p (p_m
+///          - p)
 ///                    + dtheta1c_comp   (velocity compensation, FcsParameters: attitude hold)
 ///   pitch: the same with a3 = a4, M_q, M_theta1s, k_theta, k_q on theta1s (+ dtheta1s_comp)
 ///   yaw:   r_m' = a_r (K_r d_ped - r_m), psi_m' = r_m (rate command, heading hold)
-///          theta_tr = theta_tr_trim + (r_m' - N_r r_m) / N_theta0TR + k_psi (psi_m - dpsi) + k_r (r_m - r)
+///          theta_tr = theta_tr_trim + (r_m' - N_r r_m) / N_theta0TR + k_psi (psi_m - dpsi) + k_r
+///          (r_m - r)
 ///   collective: theta0 = theta0_trim + K_col d_col.
 /// d* are pilot inputs, dphi = phi - phi_trim, etc. Linear in states and inputs by construction.
 
@@ -24,7 +27,8 @@ namespace rotorhq {
 struct TrimReference {
   Controls controls;
   double phi_rad = 0, theta_rad = 0, psi_rad = 0;
-  double u_m_s = 0, v_m_s = 0;  ///< trim body velocities (the velocity compensation acts on changes)
+  double u_m_s = 0,
+         v_m_s = 0;  ///< trim body velocities (the velocity compensation acts on changes)
 };
 
 struct FcsOutput {

@@ -205,8 +205,9 @@ TEST(LowOrderOverlay, AModelThatCannotBeFormedIsANoteNotCurves) {
   ev.linearization.closed_loop.A(kP, kP) += 60.0;
   const auto ov = MakeLowOrderOverlay()->Compute(p, ev, st);
   ASSERT_TRUE(ov);
-  const LowOrderPoint lp = LowOrderChartPoint(ev.linearization.closed_loop, GradientMethod::kSs4,
-                                              LegOf(kRollQuickness), p, GradientOptions{}, std::nullopt);
+  const LowOrderPoint lp =
+      LowOrderChartPoint(ev.linearization.closed_loop, GradientMethod::kSs4, LegOf(kRollQuickness),
+                         p, GradientOptions{}, std::nullopt);
   // The overlay draws no curves and says why.
   ASSERT_FALSE(lp.ok);
   EXPECT_TRUE(ov->roll.t_s.empty());

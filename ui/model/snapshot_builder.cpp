@@ -18,7 +18,7 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 constexpr std::array<const char*, kNumConstraints> kShortNames = {
     "roll quickness", "pitch quickness", "roll bandwidth", "pitch bandwidth", "flap coll stab",
     "flap regr stab", "flap prog stab",  "flap diff stab", "lag coll stab",   "lag regr stab",
-    "lag prog stab",  "lag diff stab",   "closed loop",     "roll att hold",  "pitch att hold"};
+    "lag prog stab",  "lag diff stab",   "closed loop",    "roll att hold",   "pitch att hold"};
 
 std::string ShortTitle(const hq::Chart& c) {
   std::string axis(hq::ToString(c.axis));

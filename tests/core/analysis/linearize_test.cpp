@@ -115,9 +115,11 @@ TEST(Linearize, ClosedLoopEqualsBareAirframeWithTheFcsWiredIn) {
   Kx(3, kPsi) = -d.k_psi();
   Kx(3, kR) = -d.k_r();
   Kp(0, 2) = p.collective_sensitivity;
-  // Velocity compensation: [L_theta1c L_theta1s; M_theta1c M_theta1s] dtheta = -f [L_u L_v; M_u M_v] [u; v].
+  // Velocity compensation: [L_theta1c L_theta1s; M_theta1c M_theta1s] dtheta = -f [L_u L_v; M_u
+  // M_v] [u; v].
   Eigen::Matrix2d ctrl, vel;
-  ctrl << p.roll_control_per_s2, p.roll_theta1s_per_s2, p.pitch_theta1c_per_s2, p.pitch_control_per_s2;
+  ctrl << p.roll_control_per_s2, p.roll_theta1s_per_s2, p.pitch_theta1c_per_s2,
+      p.pitch_control_per_s2;
   vel << p.roll_u_per_m_s, p.roll_v_per_m_s, p.pitch_u_per_m_s, p.pitch_v_per_m_s;
   const Eigen::Matrix2d comp = -p.velocity_compensation_fraction * ctrl.inverse() * vel;
   Kx.block(1, kU, 2, 2) = comp;  // rows theta1c, theta1s; columns u, v

@@ -1,10 +1,12 @@
+#include "core/analysis/simulate.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
+#include "core/analysis/cvode_integrator.hpp"
 #include "core/analysis/linearize.hpp"
-#include "core/analysis/simulate.hpp"
 #include "core/analysis/trim.hpp"
 
 namespace rotorhq {
@@ -84,6 +86,39 @@ TEST(Simulate, NonlinearAndLinearAgreeForASmallInput) {
       EXPECT_LT(err / peak, 0.02) << StateTable()[s].name;
       RecordProperty(std::string("nl_vs_linear_") + std::string(StateTable()[s].name), std::to_string(err / peak));
     }
+  }
+}
+
+// A root function that becomes exactly zero and stays there (the derivative of a signal that stops
+// changing) makes CVODE report "Root found at and very near t" after returning the root; the
+// integrator recovers by restarting there instead of failing the simulation.
+TEST(CvodeIntegratorRoots, ARootFunctionThatStaysZeroDoesNotFailTheIntegration) {
+  auto slope = [](double t) { return t < 1.0 ? -1.0 : 0.0; };
+  CvodeIntegrator::Rhs rhs = [&](double t, const Eigen::Ref<const Eigen::VectorXd>&,
+                                 Eigen::Ref<Eigen::VectorXd> d) {
+    d[0] = slope(t);
+    return 0;
+  };
+  CvodeOptions o;
+  o.relative_tolerance = 1e-8;
+  o.absolute_tolerance = Eigen::VectorXd::Constant(1, 1e-10);
+  o.max_step_s = 0.01;
+  CvodeIntegrator integ(rhs, 0.0, Eigen::VectorXd::Constant(1, 2.0), o);
+  integ.SetRootFunctions(
+      1, [&](double t, const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd> g) {
+        g[0] = slope(t);
+        return 0;
+      });
+  Eigen::VectorXd y(1);
+  int roots = 0;
+  for (double t_out : {0.5, 1.5, 2.0, 3.0}) {
+    while (true) {
+      ASSERT_TRUE(integ.AdvanceTo(t_out, y)) << integ.LastError();
+      if (integ.RootFound().empty()) break;
+      ++roots;
+      ASSERT_LT(roots, 10);
+    }
+    EXPECT_NEAR(y[0], 2.0 - std::min(t_out, 1.0), 1e-6) << t_out;
   }
 }
 

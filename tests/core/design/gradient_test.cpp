@@ -108,8 +108,8 @@ TEST(Gradient, TransferFunctionMethodRecoversAnExactlyThirdOrderAircraft) {
   exact.C(1, 1) = 1;
   exact.D = Eigen::MatrixXd::Zero(2, 1);
   const ManeuverSettings& ms = B().problem.settings.maneuvers;
-  const auto e = ExtremaOfLinearRampResponse(exact, 0, ms.roll_amplitude_rad, ms.ramp_s, ms.duration_s,
-                                             o.low_order_dt_s);
+  const auto e = ExtremaOfLinearRampResponse(exact, 0, ms.roll_amplitude_rad, ms.ramp_s,
+                                             ms.duration_s, o.low_order_dt_s);
   const auto q = hq::ComputeQuickness(e[0], e[1], 0.0);
   EXPECT_NEAR(lp.point.x, q.delta_min_rad, 1e-4 * q.delta_min_rad);
   EXPECT_NEAR(lp.point.y, *q.quickness_per_s, 1e-4 * *q.quickness_per_s);
@@ -141,11 +141,12 @@ TEST_F(GradientAtDefault, OneSidedFullAgreesWithCentralDifferences) {
   }
 }
 
-// The paper's claim (Fig. 2): with the three-pole/one-zero fit the components of X1 = k_p = k_phi and
-// X5 = a1 have the right sign. With the attitude-hold FCS the roll quickness hardly depends on k_p
-// (|X1 dg/dX1| is about 1.5 % of |X5 dg/dX5|: the attitude follows the command model, which a1 sets),
-// and no low-order fit resolves so small an effect (README, Fig. 2); a1's component, which carries the
-// constraint's sensitivity, agrees within 10 %.
+// The paper's claim (Fig. 2): with the three-pole/one-zero fit the components of X1 = k_p = k_phi
+// and X5 = a1 have the right sign. With the attitude-hold FCS the roll quickness hardly depends on
+// k_p
+// (|X1 dg/dX1| is about 1.5 % of |X5 dg/dX5|: the attitude follows the command model, which a1
+// sets), and no low-order fit resolves so small an effect (README, Fig. 2); a1's component, which
+// carries the constraint's sensitivity, agrees within 10 %.
 TEST_F(GradientAtDefault, ThreePoleOneZeroGradientMatchesTheFullModelForX1AndX5) {
   const QuicknessGradient f = Get(GradientMethod::kFull), a = Get(GradientMethod::kTf31);
   ASSERT_TRUE(f.ok && a.ok) << f.message << a.message;
@@ -157,7 +158,8 @@ TEST_F(GradientAtDefault, ThreePoleOneZeroGradientMatchesTheFullModelForX1AndX5)
   }
   const double full_a1 = f.components[kRollPole].value, tf31_a1 = a.components[kRollPole].value;
   EXPECT_LT(std::abs(tf31_a1 - full_a1), 0.1 * std::abs(full_a1));
-  EXPECT_LT(std::abs(f.components[kGainRoll].value * x[kGainRoll]), 0.05 * std::abs(full_a1 * x[kRollPole]));
+  EXPECT_LT(std::abs(f.components[kGainRoll].value * x[kGainRoll]),
+            0.05 * std::abs(full_a1 * x[kRollPole]));
   // Perturbed fits are warm-started and report their quality.
   for (const auto& c : a.components) {
     ASSERT_TRUE(c.fit.has_value());
@@ -192,12 +194,12 @@ TEST(Gradient, FrequencyIntegralTf31GradientOfX1AndX5IsWithinHalfAwayFromTheDefa
 }
 
 TEST_F(GradientAtDefault, UnstableCondensedModelIsAReportedFailure) {
-  // A closed loop whose roll rate is made divergent: the condensation onto p q phi theta is unstable, and
-  // the method must say so instead of returning a point from a diverging response.
+  // A closed loop whose roll rate is made divergent: the condensation onto p q phi theta is
+  // unstable, and the method must say so instead of returning a point from a diverging response.
   LinearModel cl = B().ev.linearization.closed_loop;
   cl.A(kP, kP) += 60.0;
-  const LowOrderPoint lp = LowOrderChartPoint(cl, GradientMethod::kSs4, LegOf(kRollQuickness), B().problem,
-                                              GradientOptions{}, std::nullopt);
+  const LowOrderPoint lp = LowOrderChartPoint(cl, GradientMethod::kSs4, LegOf(kRollQuickness),
+                                              B().problem, GradientOptions{}, std::nullopt);
   ASSERT_FALSE(lp.ok);
   EXPECT_NE(lp.message.find("unstable"), std::string::npos) << lp.message;
 }

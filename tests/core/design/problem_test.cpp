@@ -66,7 +66,8 @@ TEST(Problem, DefaultDesignIsFeasibleWithEveryConstraint) {
 }
 
 // The FCS is attitude command / attitude hold in roll and pitch at the default design: the linear
-// criterion holds, and the full nonlinear model holds a 1 deg and a 10 deg command within 10 % for 6 s.
+// criterion holds, and the full nonlinear model holds a 1 deg and a 10 deg command within 10 % for
+// 6 s.
 TEST(Problem, DefaultDesignHoldsAttitudeInRollAndPitch) {
   const Evaluation& ev = DefaultEvaluation();
   ASSERT_TRUE(ev.ok()) << ev.message;
@@ -82,8 +83,8 @@ TEST(Problem, DefaultDesignHoldsAttitudeInRollAndPitch) {
     const int att = axis == kLateral ? kPhi : kTheta;
     for (double deg : {1.0, 10.0}) {
       const double amp = deg * std::numbers::pi / 180.0;
-      const SimulationResult r =
-          SimulateNonlinear(m, ev.trim, {{axis, amp, 0.0, 0.2}}, o, &ev.linearization.closed_loop.A);
+      const SimulationResult r = SimulateNonlinear(m, ev.trim, {{axis, amp, 0.0, 0.2}}, o,
+                                                   &ev.linearization.closed_loop.A);
       ASSERT_TRUE(r.ok()) << r.message;
       const double held = r.states(r.states.rows() - 1, att) - ev.trim.state[att];
       EXPECT_NEAR(held / amp, 1.0, 0.1) << (axis == kLateral ? "roll " : "pitch ") << deg << " deg";

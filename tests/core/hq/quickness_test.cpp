@@ -9,9 +9,9 @@
 namespace rotorhq::hq {
 namespace {
 
-// Second-order attitude response phi/u = wn^2 / (s^2 + 2 zeta wn s + wn^2) to a step of amp, and its
-// closed-form extrema: the first peak at pi/wd, the first valley at 2 pi/wd, the rate peak where the
-// acceleration vanishes, at atan(r/zeta)/wd.
+// Second-order attitude response phi/u = wn^2 / (s^2 + 2 zeta wn s + wn^2) to a step of amp, and
+// its closed-form extrema: the first peak at pi/wd, the first valley at 2 pi/wd, the rate peak
+// where the acceleration vanishes, at atan(r/zeta)/wd.
 struct SecondOrderTruth {
   double delta_pk, delta_min, rate_pk, t_pk, t_min, t_rate_pk;
 };
@@ -112,7 +112,8 @@ TEST(Quickness, NegativeChangeIsSymmetric) {
 }
 
 // CVODE's root finding (SimulationOptions::watch) on a system with a known peak time: the first
-// peak of the step response at pi / wd, recovered to 1e-9 s; every term to the integration accuracy.
+// peak of the step response at pi / wd, recovered to 1e-9 s; every term to the integration
+// accuracy.
 TEST(Quickness, RootFindingRecoversTheKnownPeakTimeOfASecondOrderSystem) {
   const double wn = 4.0, zeta = 0.35, amp = 0.3;
   const LinearModel m = SecondOrder(wn, zeta);
@@ -151,8 +152,8 @@ TEST(Quickness, ExactLinearResponseRecoversTheKnownPeakTime) {
 }
 
 // A rate peak at the end of the input ramp is a corner (the rate's derivative jumps there), for the
-// integrator's root finding and the exact solution alike: phi/u = K/(T s + 1) under a ramp of length
-// Tr, phi' = (K A/Tr)(1 - e^(-t/T)) rises until Tr and decays after it.
+// integrator's root finding and the exact solution alike: phi/u = K/(T s + 1) under a ramp of
+// length Tr, phi' = (K A/Tr)(1 - e^(-t/T)) rises until Tr and decays after it.
 TEST(Quickness, RatePeakAtTheRampCornerIsFoundByBothExtractions) {
   const double k = 0.8, tc = 0.4, amp = 0.2, tr = 0.2;
   LinearModel m;

@@ -1,8 +1,8 @@
+#include "core/hq/response_type.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "core/hq/response_type.hpp"
 
 namespace rotorhq::hq {
 namespace {
@@ -19,8 +19,9 @@ LinearModel Lags(double tau, double t, Eigen::RowVector2d attitude_row) {
   return m;
 }
 
-// A known ACAH response: phi = 1 - e^(-t/T). It reaches 90 % at T ln 10 and then only approaches the
-// command: it holds, its lowest ratio after reaching the band is its value at the end of the window.
+// A known ACAH response: phi = 1 - e^(-t/T). It reaches 90 % at T ln 10 and then only approaches
+// the command: it holds, its lowest ratio after reaching the band is its value at the end of the
+// window.
 TEST(AttitudeHold, AKnownAttitudeCommandResponseHolds) {
   const double t = 0.3;
   const AttitudeHoldResult r = CheckAttitudeHold(Lags(10.0, t, {0.0, 1.0}), 0, 0, 1);
