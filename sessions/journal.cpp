@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <climits>
 #include <cstring>
+#include <optional>
 
 #include "sessions/safe_file.hpp"
 
@@ -52,10 +53,39 @@ std::string ReadAll(int fd, std::uintmax_t max_bytes, const std::string& path) {
   return data;
 }
 
-// One line: {"seq": N, "record": {...}}. Throws FileError naming the line.
-JournalEntry ParseLineOf(std::string_view line, const std::string& what) {
+struct ParsedLine {
+  std::optional<JournalEntry> entry;
+  std::optional<JournalState> state;
+};
+
+// {"kind": "state", "history_length": N, "state": {...}}.
+JournalState ParseStateLine(const JsonDocument& doc) {
+  const auto& root = doc.root();
+  if (!root.contains("history_length") || !root.contains("state")) {
+    doc.Fail(nlohmann::json::json_pointer(),
+             "a state line must be an object with \"history_length\" and \"state\"");
+  }
+  const auto& n = root["history_length"];
+  if (!n.is_number_unsigned() && !(n.is_number_integer() && n.get<long long>() >= 0)) {
+    doc.Fail(nlohmann::json::json_pointer("/history_length"),
+             "the history length must be a non-negative integer");
+  }
+  if (n.get<std::uint64_t>() > static_cast<std::uint64_t>(INT_MAX)) {
+    doc.Fail(nlohmann::json::json_pointer("/history_length"), "the history length is absurdly large");
+  }
+  JournalState st;
+  st.history_length = static_cast<std::size_t>(n.get<std::uint64_t>());
+  st.state = StateFromJson(doc, nlohmann::json::json_pointer("/state"));
+  return st;
+}
+
+// One line: {"seq": N, "record": {...}} or a state line. Throws FileError naming the line.
+ParsedLine ParseLineOf(std::string_view line, const std::string& what) {
   const JsonDocument doc(line, what);
   const auto& root = doc.root();
+  if (root.is_object() && root.contains("kind") && root["kind"] == "state") {
+    return {std::nullopt, ParseStateLine(doc)};
+  }
   if (!root.is_object() || !root.contains("seq") || !root.contains("record")) {
     doc.Fail(nlohmann::json::json_pointer(),
              "a journal line must be an object with \"seq\" and \"record\"");
@@ -71,16 +101,17 @@ JournalEntry ParseLineOf(std::string_view line, const std::string& what) {
   JournalEntry e;
   e.seq = static_cast<std::size_t>(seq.get<std::uint64_t>());
   e.record = RecordFromJson(doc, nlohmann::json::json_pointer("/record"));
-  return e;
+  return {e, std::nullopt};
 }
 
 // Each line is parsed on its own, so its positions say "line 1": they are put back on the journal's
 // line.
-JournalEntry ParseLine(std::string_view line, const std::string& name, int number) {
+ParsedLine ParseLine(std::string_view line, const std::string& name, int number) {
   const std::string what = fmt::format("Journal '{}'", name);
   try {
-    JournalEntry e = ParseLineOf(line, what);
-    e.line = number;
+    ParsedLine e = ParseLineOf(line, what);
+    if (e.entry) e.entry->line = number;
+    if (e.state) e.state->line = number;
     return e;
   } catch (const FileError& error) {
     std::string msg = error.what();
@@ -88,6 +119,11 @@ JournalEntry ParseLine(std::string_view line, const std::string& name, int numbe
     if (at != std::string::npos) msg.replace(at, 7, fmt::format("line {}:", number));
     throw FileError(msg);
   }
+}
+
+void Add(JournalContents& out, ParsedLine parsed) {
+  if (parsed.entry) out.entries.push_back(std::move(*parsed.entry));
+  if (parsed.state) out.states.push_back(std::move(*parsed.state));
 }
 
 }  // namespace
@@ -119,7 +155,7 @@ JournalContents ParseJournal(std::string_view text, const std::string& journal_n
       // The last line has no newline: the record was being written when the program stopped. If it
       // nevertheless holds a whole record, nothing is lost by taking it.
       try {
-        if (!FirstInvalidUtf8(line)) out.entries.push_back(ParseLine(line, journal_name, number));
+        if (!FirstInvalidUtf8(line)) Add(out, ParseLine(line, journal_name, number));
         continue;
       } catch (const FileError&) {
       }
@@ -141,7 +177,7 @@ JournalContents ParseJournal(std::string_view text, const std::string& journal_n
       continue;
     }
     try {
-      out.entries.push_back(ParseLine(line, journal_name, number));
+      Add(out, ParseLine(line, journal_name, number));
     } catch (const FileError& e) {
       std::string why = e.what();
       while (!why.empty() && why.back() == '.') why.pop_back();
@@ -180,6 +216,41 @@ std::size_t ReplayJournal(Session& session, const JournalContents& journal,
     ++added;
   }
   return added;
+}
+
+AppliedState ApplyJournalState(Session& session, const JournalContents& journal) {
+  AppliedState out;
+  if (journal.states.empty()) return out;
+  const JournalState& last = journal.states.back();
+  out.line = last.line;
+  bool overtaken = false;  // accepted, evaluated records were journaled after the state line
+  for (const JournalEntry& e : journal.entries) {
+    const IterationRecord& r = e.record;
+    if (e.line > last.line && r.accepted && (r.kind == "iteration" || r.kind == "evaluation") &&
+        !r.constraints.empty() && !(r.design == last.state.design)) {
+      overtaken = true;
+    }
+  }
+  session.optimizer = last.state.optimizer;
+  // Merged key by key: a state line need not repeat what only the file holds (the chart trail).
+  if (!session.view.is_object()) session.view = nlohmann::json::object();
+  for (const auto& [key, value] : last.state.view.items()) session.view[key] = value;
+  out.applied = true;
+  if (overtaken) return out;
+  out.decides_design = true;
+  if (last.state.design == session.design) return out;
+  try {
+    ValidateDesign(last.state.design, session.bounds);
+  } catch (const std::invalid_argument& e) {
+    out.problem = fmt::format(
+        "the design of the journal's line {} lies outside the session's bounds ({}); the design "
+        "was kept",
+        last.line, e.what());
+    return out;
+  }
+  session.design = last.state.design;
+  out.design_changed = true;
+  return out;
 }
 
 bool FoldJournal(const std::string& journal_path, std::size_t saved_records) {
@@ -269,6 +340,20 @@ void Journal::Append(std::size_t seq, const IterationRecord& record) {
   if (!WriteAll(fd_, text) || ::fdatasync(fd_) != 0) {
     throw FileError(fmt::format("Cannot write journal '{}': {}; record {} is only in memory.",
                                 path_, std::strerror(errno), seq));
+  }
+}
+
+void Journal::AppendState(std::size_t history_length, const SessionState& state) {
+  if (fd_ < 0) throw FileError(fmt::format("The journal '{}' is not open.", path_));
+  nlohmann::ordered_json line = nlohmann::ordered_json::object();
+  line["kind"] = "state";
+  line["history_length"] = history_length;
+  line["state"] = StateToJson(state);
+  const std::string text = line.dump() + "\n";
+  const ExclusiveLock lock(fd_);
+  if (!WriteAll(fd_, text) || ::fdatasync(fd_) != 0) {
+    throw FileError(fmt::format("Cannot write journal '{}': {}; the state on screen is only in memory.",
+                                path_, std::strerror(errno)));
   }
 }
 

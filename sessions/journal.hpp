@@ -6,10 +6,21 @@
 /// history; saving it folds them in (the journal is emptied once the saved history holds all of
 /// them).
 ///
-/// One line: {"seq": 12, "record": { ...a history record, as in the session's "history"... }}
+/// Two kinds of line:
+///   {"seq": 12, "record": { ...a history record, as in the session's "history"... }}
+///   {"kind": "state", "history_length": 12, "state": {"design": {...}, "optimizer": {...},
+///    "view": {...}}}
+/// A record line is written for every history record. A state line (session.hpp, SessionState;
+/// the same layouts as the session's "design", "optimizer" and "view") is written by the
+/// workbench after every change the user makes that is not a record: an edit, undo, a restore,
+/// a change of algorithm or gradient method, of the selection or the layout. `history_length` is
+/// the length of the history when the state was written. Readers before state lines ignore them
+/// with a warning (they lack "seq").
 /// `seq` is the record's index in the session's history. Replay appends, in file order, every
 /// record with seq >= the history's length; records with smaller seq are already saved and are
-/// skipped. A last line cut short by a crash (no newline, not a whole record) is ignored with a
+/// skipped. The last state line, if any, is then applied (ApplyJournalState): the state on screen
+/// when the writer stopped, unless accepted records were journaled after it (then the design of the
+/// last of those, as without state lines). A last line cut short by a crash (no newline, not a whole record) is ignored with a
 /// warning, as is any other unreadable line (named by its line number; at most 20 warnings and a
 /// count); a last line that lacks only its newline still holds a whole record and is kept.
 ///
@@ -44,9 +55,17 @@ struct JournalEntry {
   int line = 0;  ///< 1-based line of the journal it was read from
 };
 
+/// One state line of the journal.
+struct JournalState {
+  std::size_t history_length = 0;  ///< the history's length when it was written
+  SessionState state;
+  int line = 0;  ///< 1-based line of the journal it was read from
+};
+
 /// What a journal holds.
 struct JournalContents {
   std::vector<JournalEntry> entries;  ///< the readable records, in file order
+  std::vector<JournalState> states;   ///< the readable state lines, in file order
   std::vector<std::string> warnings;  ///< one sentence per ignored line
   bool exists = false;                ///< the journal file exists
 };
@@ -64,8 +83,26 @@ JournalContents ReadJournal(const std::string& journal_path);
 std::size_t ReplayJournal(Session& session, const JournalContents& journal,
                           std::vector<std::string>* warnings);
 
+/// What ApplyJournalState changed.
+struct AppliedState {
+  bool applied = false;   ///< a state line was applied (design, settings and view)
+  bool design_changed = false;
+  /// The state line decides the design (no accepted records were journaled after it), whether or
+  /// not it differs from the file's.
+  bool decides_design = false;
+  int line = 0;           ///< the journal line it came from
+  std::string problem;    ///< why the last state line was not applied, if it was not
+};
+
+/// Applies the last state line of `journal` to `session` (after ReplayJournal): its design (if
+/// within the session's bounds; otherwise the design stays and `problem` says why), optimizer
+/// settings and view (merged key by key into the session's view). A state line followed by accepted, evaluated records is overtaken by them:
+/// only its settings and view are applied (the caller adopts the records' design).
+AppliedState ApplyJournalState(Session& session, const JournalContents& journal);
+
 /// Empties the journal at `journal_path` if every record in it has seq < `saved_records` (they are
-/// all in the session file just saved). Returns true if it was emptied; false if there is no
+/// all in the session file just saved; state lines are always older than a save, whose document
+/// holds the state). Returns true if it was emptied; false if there is no
 /// journal or it holds newer records (they stay, and are replayed at the next load). Throws
 /// FileError only when an existing journal cannot be opened or truncated (one that cannot be read
 /// is left as it is).
@@ -89,6 +126,9 @@ class Journal {
   /// returns. Throws SessionError for a record that would not read back (e.g. a NaN objective), and
   /// FileError when the write fails (the record is then not in the journal).
   void Append(std::size_t seq, const IterationRecord& record);
+  /// Writes one state line (see the file comment) and fsyncs it. Throws SessionError for a state
+  /// that would not read back, FileError when the write fails.
+  void AppendState(std::size_t history_length, const SessionState& state);
   /// Closes the journal (every record is already on disk).
   void Close() noexcept;
   /// True between a successful open and Close().

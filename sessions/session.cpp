@@ -873,6 +873,22 @@ OrderedJson RecordToOrderedJson(const IterationRecord& rec) {
   return j;
 }
 
+OrderedJson OptimizerToJson(const OptimizerSettings& o) {
+  OrderedJson opt = OrderedJson::object();
+  opt["algorithm"] = ToString(o.algorithm);
+  opt["roll_quickness_gradient"] = ToString(o.roll_quickness_gradient);
+  opt["pitch_quickness_gradient"] = ToString(o.pitch_quickness_gradient);
+  opt[std::string(kFitWeightingKey)] = ToString(o.fit_weighting);
+  const OrderedJson numbers = FieldsToJson(o, kOptimizerFields);
+  for (const auto& item : numbers.items()) opt[item.key()] = item.value();
+  OrderedJson frozen = OrderedJson::array();
+  for (int i = 0; i < kNumDesignVariables; ++i) {
+    if (o.frozen[static_cast<std::size_t>(i)]) frozen.push_back(DesignTable()[i].name);
+  }
+  opt["frozen"] = std::move(frozen);
+  return opt;
+}
+
 OrderedJson ToJson(const Session& s) {
   OrderedJson j = OrderedJson::object();
   j["format"] = kSessionFormat;
@@ -905,19 +921,7 @@ OrderedJson ToJson(const Session& s) {
   problem["objective"] = FieldsToJson(s.problem.objective, kObjectiveFields);
   problem["constraints"] = FieldsToJson(s.problem.constraints, kConstraintFields);
   j["problem"] = std::move(problem);
-  OrderedJson opt = OrderedJson::object();
-  opt["algorithm"] = ToString(s.optimizer.algorithm);
-  opt["roll_quickness_gradient"] = ToString(s.optimizer.roll_quickness_gradient);
-  opt["pitch_quickness_gradient"] = ToString(s.optimizer.pitch_quickness_gradient);
-  opt[std::string(kFitWeightingKey)] = ToString(s.optimizer.fit_weighting);
-  const OrderedJson numbers = FieldsToJson(s.optimizer, kOptimizerFields);
-  for (const auto& item : numbers.items()) opt[item.key()] = item.value();
-  OrderedJson frozen = OrderedJson::array();
-  for (int i = 0; i < kNumDesignVariables; ++i) {
-    if (s.optimizer.frozen[static_cast<std::size_t>(i)]) frozen.push_back(DesignTable()[i].name);
-  }
-  opt["frozen"] = std::move(frozen);
-  j["optimizer"] = std::move(opt);
+  j["optimizer"] = OptimizerToJson(s.optimizer);
   OrderedJson history = OrderedJson::array();
   for (const IterationRecord& rec : s.history) history.push_back(RecordToOrderedJson(rec));
   j["history"] = std::move(history);
@@ -1142,6 +1146,51 @@ IterationRecord RecordFromJson(const JsonDocument& doc,
                                const nlohmann::json::json_pointer& pointer) {
   const Reader r(doc, doc.root(), nullptr);
   return ReadRecord(r, pointer);
+}
+
+SessionState StateOf(const Session& session) {
+  return {session.design, session.optimizer, session.view};
+}
+
+namespace {
+
+SessionState ReadState(const Reader& r, const Pointer& p) {
+  r.Object(p, {"design", "optimizer", "view"});
+  SessionState st;
+  st.design = ReadDesign(r, p / "design");
+  st.optimizer = ReadOptimizer(r, p / "optimizer");
+  const json& view = r.At(p / "view");
+  if (!view.is_object()) {
+    r.Fail(p / "view", fmt::format("must be an object (the workbench's view state), not {}",
+                                   JsonTypeName(view)));
+  }
+  st.view = view;
+  return st;
+}
+
+}  // namespace
+
+nlohmann::ordered_json StateToJson(const SessionState& state) {
+  OrderedJson j = OrderedJson::object();
+  j["design"] = DesignToJson(state.design);
+  j["optimizer"] = OptimizerToJson(state.optimizer);
+  j["view"] = OrderedJson(state.view.is_object() ? state.view : json::object());
+  CheckWritable(j, Pointer());
+  const std::string text = j.dump();
+  const JsonDocument doc(text, "session state");
+  Reader r(doc, doc.root(), nullptr);
+  try {
+    (void)ReadState(r, Pointer());
+  } catch (const SessionError& e) {
+    ThrowUnserializable(e.json_path == "(root)" ? "the state" : "state " + e.json_path,
+                        e.problem);
+  }
+  return j;
+}
+
+SessionState StateFromJson(const JsonDocument& doc, const nlohmann::json::json_pointer& pointer) {
+  const Reader r(doc, doc.root(), nullptr);
+  return ReadState(r, pointer);
 }
 
 std::string SerializeSession(const Session& session) {

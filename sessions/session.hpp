@@ -151,6 +151,25 @@ nlohmann::ordered_json RecordToJson(const IterationRecord& record);
 IterationRecord RecordFromJson(const JsonDocument& doc,
                                const nlohmann::json::json_pointer& pointer);
 
+/// What a user changes between saves besides the history: the current design, the optimizer
+/// settings and the workbench's view (selection, steps, layout). The workbench journals it after
+/// every change ("state" lines of journal.hpp), so that reopening after a crash or a signal gives
+/// the state on screen, not only the history.
+struct SessionState {
+  Design design;
+  OptimizerSettings optimizer;
+  nlohmann::json view = nlohmann::json::object();  ///< as Session::view (no trail needed)
+};
+/// The state part of `session`.
+SessionState StateOf(const Session& session);
+/// {"design": {...}, "optimizer": {...}, "view": {...}}, with the layouts of the session's
+/// "design", "optimizer" and "view" (one description of each, shared with the session file);
+/// throws SessionError for a state that would not read back.
+nlohmann::ordered_json StateToJson(const SessionState& state);
+/// Reads a state written by StateToJson from `doc` at `pointer`; throws FileError. The design is
+/// checked for the model's physics here; against the bounds by whoever applies it.
+SessionState StateFromJson(const JsonDocument& doc, const nlohmann::json::json_pointer& pointer);
+
 /// The charts a session's problem uses: the built-in spec, plus its spec_file (resolved relative to
 /// the folder of `session_path`) merged over it. Checks that the four constraint charts exist and
 /// are of the right axis and kind. Throws FileError naming the session file and the key.

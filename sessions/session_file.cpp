@@ -41,7 +41,7 @@ std::string AdoptLastRecoveredDesign(Session& session, std::size_t recovered) {
 
 }  // namespace
 
-LoadedSession LoadSession(const std::string& path) {
+LoadedSession LoadSession(const std::string& path, const LoadOptions& options) {
   LoadedSession out;
   ParsedSession parsed = ParseSession(ReadSessionText(path), path);
   out.session = std::move(parsed.session);
@@ -53,12 +53,30 @@ LoadedSession LoadSession(const std::string& path) {
                     "(saving it writes version {}).",
                     path, out.file_version, kSessionVersion, kSessionVersion));
   }
+  if (!options.replay_journal) return out;
   const std::string journal_path = JournalPath(path);
   const JournalContents journal = ReadJournal(journal_path);
   out.warnings.insert(out.warnings.end(), journal.warnings.begin(), journal.warnings.end());
   out.replayed_records = ReplayJournal(out.session, journal, &out.warnings);
+  const Session before_state = out.session;
+  const AppliedState state = ApplyJournalState(out.session, journal);
+  if (!state.problem.empty()) {
+    out.warnings.push_back(fmt::format("Journal '{}': {}.", journal_path, state.problem));
+  }
+  // A state line that only repeats what the file holds recovers nothing.
+  out.state_recovered = state.applied && !(StateToJson(StateOf(out.session)) ==
+                                           StateToJson(StateOf(before_state)));
+  if (!out.state_recovered) out.session = before_state;
+  out.unsaved_work_recovered =
+      out.state_recovered &&
+      (!(out.session.design == before_state.design) ||
+       StateToJson({out.session.design, out.session.optimizer, {}}) !=
+           StateToJson({out.session.design, before_state.optimizer, {}}));
+  std::string design_note;
+  if (out.replayed_records > 0 && !state.decides_design) {
+    design_note = AdoptLastRecoveredDesign(out.session, out.replayed_records);
+  }
   if (out.replayed_records > 0) {
-    const std::string design_note = AdoptLastRecoveredDesign(out.session, out.replayed_records);
     out.notices.push_back(fmt::format(
         "Recovered {} record{} from the journal '{}' that {} not yet saved in the "
         "session (history now {} record{}{}); the next save stores {} in the session file.",
@@ -66,6 +84,13 @@ LoadedSession LoadSession(const std::string& path) {
         out.replayed_records == 1 ? "was" : "were", out.session.history.size(),
         out.session.history.size() == 1 ? "" : "s", design_note,
         out.replayed_records == 1 ? "it" : "them"));
+  }
+  if (out.state_recovered) {
+    out.notices.push_back(fmt::format(
+        "Recovered the unsaved state (design, optimizer settings, view) from line {} of the "
+        "journal '{}'{}; the next save stores it in the session file.",
+        state.line, journal_path,
+        state.decides_design ? "" : " (the design of the records journaled after it stays)"));
   }
   return out;
 }
@@ -88,6 +113,15 @@ SaveResult SaveSession(const Session& session, const std::string& path,
   // records are all in the file, and replay skips them next time).
   try {
     result.journal_folded = FoldJournal(JournalPath(path), session.history.size());
+    if (!result.journal_folded) {
+      // Records newer than this save stay in the journal, and so would its state lines, which are
+      // older than this save: a state line of what was just saved keeps the last one current.
+      const JournalContents left = ReadJournal(JournalPath(path));
+      if (!left.states.empty()) {
+        Journal journal(path);
+        journal.AppendState(session.history.size(), StateOf(session));
+      }
+    }
   } catch (const FileError& e) {
     result.journal_problem = e.what();
   }

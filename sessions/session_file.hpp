@@ -18,6 +18,10 @@ struct LoadedSession {
   int file_version =
       kSessionVersion;  ///< the version the file is written in (older: upgraded in memory)
   std::size_t replayed_records = 0;   ///< records recovered from FILE.journal
+  /// The journal's last state line was applied (design, optimizer settings, view; journal.hpp).
+  bool state_recovered = false;
+  /// The journal's state changed the design or the optimizer settings (not only the view).
+  bool unsaved_work_recovered = false;
   std::vector<std::string> warnings;  ///< unknown keys, ignored journal lines: show as warnings
   std::vector<std::string> notices;   ///< journal recovery, in-memory upgrade: tell the user
 };
@@ -26,12 +30,20 @@ struct LoadedSession {
 /// readable, at most kMaxSessionFileBytes, checked before reading). Throws FileError.
 std::string ReadSessionText(const std::string& path);
 
+/// How LoadSession treats the journal.
+struct LoadOptions {
+  /// false: the file as saved, the journal left unread (a viewer of a session that another
+  /// program holds: its journal is that program's unsaved work in progress, not a crash's).
+  bool replay_journal = true;
+};
+
 /// Reads and parses `path` (ParseSession) and replays FILE.journal (ReplayJournal). When records
 /// were recovered, the current design becomes that of the last recovered record that was a
 /// successfully evaluated accepted iteration or user evaluation (the design in use when the
-/// process died), if it lies within the bounds; the notice says so. Throws FileError with one
+/// process died), if it lies within the bounds; the notice says so. The journal's last state
+/// line (the workbench's design, settings and view) is then applied (ApplyJournalState). Throws FileError with one
 /// sentence for every bad input; never writes.
-LoadedSession LoadSession(const std::string& path);
+LoadedSession LoadSession(const std::string& path, const LoadOptions& options = {});
 
 /// How SaveSession treats an existing file.
 struct SaveOptions {

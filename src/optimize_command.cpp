@@ -174,7 +174,9 @@ class SessionRecorder {
 };
 
 int RunOptimize(const OptimizeOptions& o, const ProblemOptions& po) {
-  const Case c = LoadCaseForCommand(o.session);
+  // Held for the whole run: a workbench (or another optimize) must not write the session meanwhile.
+  const Case c = o.no_save ? LoadCaseForCommand(o.session)
+                           : LoadCaseForWriting(o.session, "rotorhq optimize");
   const OptimizerSettings s = SettingsFor(c.session, o);
   Problem p = MakeProblem(c, po);
   sessions::ClearStopRequest();

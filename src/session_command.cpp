@@ -8,6 +8,7 @@
 #include "core/design/problem.hpp"
 #include "sessions/journal.hpp"
 #include "sessions/session_file.hpp"
+#include "src/case.hpp"
 #include "src/cli_common.hpp"
 #include "src/report.hpp"
 
@@ -42,6 +43,7 @@ int RunNew(const SessionOptions& o) {
   }
   sessions::Session session = sessions::MakePreset(o.preset);
   if (!o.name.empty()) session.name = o.name;
+  const sessions::SessionLock lock = LockSessionOrThrow(o.path, "rotorhq session new");
   for (const std::string& n : sessions::CreateSessionFile(session, o.path, o.force)) {
     fmt::print(stderr, "rotorhq: {}\n", n);
   }
@@ -155,6 +157,7 @@ int RunValidate(const SessionOptions& o) {
 
 int RunUpgrade(const SessionOptions& o) {
   RequirePath(o);
+  const sessions::SessionLock lock = LockSessionOrThrow(o.path, "rotorhq session upgrade");
   const sessions::LoadedSession loaded = sessions::LoadSession(o.path);
   PrintWarnings(loaded);
   if (loaded.file_version == sessions::kSessionVersion) {

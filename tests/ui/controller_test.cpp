@@ -220,6 +220,7 @@ TEST(Controller, EveryKeyOfTheHelpDoesSomething) {
                                               {Key::Char('n')},
                                               {Key::Char('r')},
                                               {Key::Char('x')},
+                                              {Key::Char('l')},
                                               {Key::Char('<')},
                                               {Key::Char('>')},
                                               {Key::Of(Key::Code::kEscape)},
@@ -230,7 +231,7 @@ TEST(Controller, EveryKeyOfTheHelpDoesSomething) {
                                               {Key::Char('?')},
                                               {Key::Char('q')},
                                               {Key::Char(kCtrlC)}};
-  EXPECT_EQ(KeyHelpTable().size(), 24u);  // keep this list in step with the help
+  EXPECT_EQ(KeyHelpTable().size(), 25u);  // keep this list in step with the help
   for (const auto& seq : keys) {
     Bench b;
     for (const Key& k : seq) b.ctl->HandleKey(k);

@@ -101,11 +101,29 @@ int RunWorkbench(const std::string& session_path, WorkbenchServices services) {
   if (!services.store) services.store = MakeSessionFileStore();
   if (!services.overlay) services.overlay = MakeLowOrderOverlay();
 
-  // Everything that can fail for a user reason fails here, before the screen is taken.
+  // Everything that can fail for a user reason fails here, before the screen is taken: a file that
+  // cannot be read, a new session in a folder where it could never be saved.
   WorkbenchDocument doc = NewDocument();
   hq::ChartSet charts;
+  LockStatus lock;
+  lock.locked = true;
+  std::string lock_problem;  // the session's folder does not let us lock it: viewed read-only
   try {
-    if (!session_path.empty() && services.store->Exists(session_path)) doc = services.store->Load(session_path);
+    if (!session_path.empty()) {
+      const bool exists = services.store->Exists(session_path);
+      try {
+        lock = services.store->Lock(session_path);
+      } catch (const std::exception& e) {
+        if (!exists) throw;
+        lock.locked = false;
+        lock_problem = e.what();
+      }
+      if (exists) {
+        // Held elsewhere: the file as saved (the holder's journal is its work in progress).
+        doc = lock.locked ? services.store->Load(session_path)
+                          : services.store->LoadSaved(session_path);
+      }
+    }
     charts = services.store->Charts(session_path, doc);
   } catch (const std::exception& e) {
     throw std::invalid_argument(e.what());
@@ -122,6 +140,12 @@ int RunWorkbench(const std::string& session_path, WorkbenchServices services) {
     services.optimizer->SetWakeup(Wake);
     Services sv{&worker, services.optimizer.get(), services.store.get(), services.overlay};
     Controller ctl(std::move(wb), charts, sv, term.size());
+    if (!lock_problem.empty()) {
+      ctl.OpenReadOnly(lock_problem);
+    } else if (!lock.locked) {
+      ctl.AskReadOnly(lock.holder);
+    }
+    if (!lock.notice.empty()) ctl.Notify(Severity::kWarning, lock.notice);
 
     using Clock = std::chrono::steady_clock;
     int tick = 0;

@@ -2,31 +2,112 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 
+#include "sessions/session.hpp"
+#include "ui/panels/panels.hpp"
 #include "ui/render/format.hpp"
+#include "ui/render/render.hpp"
 
 namespace rotorhq::ui {
 namespace {
 
 constexpr std::size_t kCacheSize = 48;
+constexpr std::size_t kLogSize = 500;
 
+// The variable as the design panel names it ("k_p", "k_θ", "a1": the first name of its link);
+// Disp() spells it in ASCII where the terminal needs it.
 std::string VarName(int var) {
+  const std::string_view link = DesignTable()[static_cast<std::size_t>(var)].link;
+  return std::string(link.substr(0, link.find(" =")));
+}
+
+// The ASCII key of a variable, as files name it ("k_theta").
+std::string VarKey(int var) {
   return std::string(DesignTable()[static_cast<std::size_t>(var)].name);
 }
 
-// Parses a whole string as a number ("5.5e4", " -0.12 "); nullopt for anything else.
-std::optional<double> ParseNumber(const std::string& text) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
+struct ParsedNumber {
+  std::optional<double> value;
+  std::string error;  ///< why the text is refused
+};
+
+// A decimal number and nothing else: "5.5e4", " -0.12 ", "+3.", ".5". Refused with a reason:
+// hexadecimal floats, inf / nan, anything with other characters, numbers beyond a double.
+ParsedNumber ParseNumber(const std::string& text) {
+  std::size_t b = text.find_first_not_of(" \t");
+  if (b == std::string::npos) return {std::nullopt, "type a number (Esc cancels)"};
+  std::size_t e = text.find_last_not_of(" \t") + 1;
+  const std::string t = text.substr(b, e - b);
+  std::size_t i = 0;
+  auto digits = [&] {
+    const std::size_t start = i;
+    while (i < t.size() && t[i] >= '0' && t[i] <= '9') ++i;
+    return i - start;
+  };
+  if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+  std::size_t mantissa = digits();
+  if (i < t.size() && t[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  bool ok = mantissa > 0;
+  if (ok && i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+    ++i;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    ok = digits() > 0;
+  }
+  if (!ok || i != t.size()) {
+    std::string lower;
+    for (char c : t) lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+    const std::string_view l = lower;
+    const std::string_view sign_free = l.substr(l[0] == '-' || l[0] == '+' ? 1 : 0);
+    if (sign_free.starts_with("0x"))
+      return {std::nullopt, fmt::format("'{}' is not a decimal number", text)};
+    if (sign_free.starts_with("inf") || sign_free.starts_with("nan"))
+      return {std::nullopt, fmt::format("'{}' is not a finite number", text)};
+    return {std::nullopt, fmt::format("'{}' is not a number", text)};
+  }
   errno = 0;
-  const double v = std::strtod(begin, &end);
-  if (end == begin || errno == ERANGE) return std::nullopt;
-  while (*end == ' ' || *end == '\t') ++end;
-  if (*end != '\0') return std::nullopt;
-  return v;
+  const double v = std::strtod(t.c_str(), nullptr);
+  if (errno == ERANGE) {
+    if (std::abs(v) > 1.0)
+      return {std::nullopt, fmt::format("'{}' is too large for a number (above 1.8e308)", text)};
+    if (v == 0.0 || std::abs(v) < 2.3e-308)
+      return {std::nullopt, fmt::format("'{}' is too small to tell from zero", text)};
+  }
+  return {v, ""};
+}
+
+std::string TimeOfDay() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  ::localtime_r(&now, &tm);
+  char buf[16];
+  std::strftime(buf, sizeof buf, "%H:%M:%S", &tm);
+  return buf;
+}
+
+std::string JoinWords(const std::vector<std::string>& parts) {
+  if (parts.empty()) return "";
+  if (parts.size() == 1) return parts[0];
+  std::string out;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) out += (i ? ", " : "") + parts[i];
+  return out + " and " + parts.back();
+}
+
+bool IsBusy(OptimizerState s) {
+  return s == OptimizerState::kRunning || s == OptimizerState::kStepping;
+}
+
+bool HasEnded(OptimizerState s) {
+  return s == OptimizerState::kConverged || s == OptimizerState::kFailed ||
+         s == OptimizerState::kStopped;
 }
 
 void PopCodePoint(std::string& s) {
@@ -48,13 +129,122 @@ Controller::Controller(std::unique_ptr<Workbench> workbench, hq::ChartSet charts
   ApplyViewJson(wb_->document().ui_state, screen);
   if (!services_.optimizer->available())
     optimizer_status_ = services_.optimizer->unavailable_reason();
-  if (!wb_->document().load_message.empty()) Info(wb_->document().load_message);
+  MarkSavedBaseline();
+  const WorkbenchDocument& doc = wb_->document();
+  if (doc.recovered_unsaved) wb_->MarkModified();
+  if (!doc.load_messages.empty()) {
+    for (const std::string& m : doc.load_messages) Info(m);
+    // The status line shows the first message (the log has them all).
+    Notify(Severity::kInfo, doc.load_messages.size() == 1
+                                ? doc.load_messages[0]
+                                : fmt::format("{} (l shows all {} messages)", doc.load_messages[0],
+                                              doc.load_messages.size()));
+  } else if (!doc.load_message.empty()) {
+    Info(doc.load_message);
+  }
+}
+
+double Controller::Now() const {
+  if (services_.clock) return services_.clock();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+void Controller::Notify(Severity severity, std::string m) {
+  if (m.empty()) return;
+  if (log_.empty() || log_.back().text != m || log_.back().severity != severity) {
+    log_.push_back({TimeOfDay(), severity, m});
+    if (log_.size() > kLogSize) log_.erase(log_.begin());
+  }
+  message_ = std::move(m);
+  severity_ = severity;
+  dirty_ = true;
+}
+
+void Controller::AskReadOnly(const std::string& holder) {
+  read_only_ = true;
+  lock_holder_ = holder;
+  confirm_ = ConfirmKind::kLocked;
+  Warn(fmt::format("'{}' is in use by {}.", wb_->path(), holder));
+}
+
+namespace {
+ChartLayout DefaultLayout(Size screen) {
+  return screen.w >= 120 && screen.h >= 36 ? ChartLayout::kGrid : ChartLayout::kSingle;
+}
+}  // namespace
+
+void Controller::SetScreen(Size screen) {
+  screen_ = screen;
+  if (!view_.layout_chosen) view_.chart_layout = DefaultLayout(screen);
+}
+
+void Controller::OpenReadOnly(const std::string& reason) {
+  read_only_ = true;
+  lock_holder_ = "no one (it cannot be locked)";
+  Warn(fmt::format("read-only: {} Nothing is saved to it (S saves a copy).", reason));
+}
+
+void Controller::MarkSavedBaseline() {
+  saved_design_ = wb_->design();
+  saved_history_ = wb_->history().size();
+  journaled_state_ = StateText();
+  try {
+    saved_settings_ = sessions::StateToJson({wb_->design(), wb_->settings(), {}}).dump();
+  } catch (const std::exception&) {
+    saved_settings_.clear();
+  }
+}
+
+std::string Controller::StateText() const {
+  try {
+    return sessions::StateToJson({wb_->design(), wb_->settings(), wb_->UiState(ViewJson(), false)})
+        .dump();
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
+std::string Controller::UnsavedSummary() const {
+  std::vector<std::string> parts;
+  std::vector<std::string> vars;
+  for (int i = 0; i < kNumDesignVariables; ++i)
+    if (wb_->design()[i] != saved_design_[i]) vars.push_back(VarName(i));
+  if (!vars.empty()) parts.push_back(fmt::format("the changes to {}", JoinWords(vars)));
+  try {
+    // The saved design with the current settings: differs from the saved text only in settings.
+    if (!saved_settings_.empty() &&
+        sessions::StateToJson({saved_design_, wb_->settings(), {}}).dump() != saved_settings_) {
+      parts.push_back("the optimizer settings");
+    }
+  } catch (const std::exception&) {
+  }
+  const std::size_t n = wb_->history().size();
+  if (n > saved_history_) {
+    const std::size_t k = n - saved_history_;
+    parts.push_back(fmt::format("{} history record{}", k, k == 1 ? "" : "s"));
+  }
+  if (parts.empty()) return "changes that were undone";
+  return JoinWords(parts);
 }
 
 void Controller::JournalNewRecords() {
-  if (wb_->path().empty() || !services_.store) return;
+  if (wb_->path().empty() || !services_.store || read_only_) return;
   try {
     services_.store->JournalRecords(wb_->path(), wb_->document());
+  } catch (const std::exception& e) {
+    Error(fmt::format("journal: {}", e.what()));
+  }
+}
+
+void Controller::JournalStateIfChanged() {
+  if (wb_->path().empty() || !services_.store || read_only_) return;
+  const std::string now = StateText();
+  if (now == journaled_state_ || now.empty()) return;
+  // Remembered first: a journal that cannot be written says so once per change, not every frame.
+  journaled_state_ = now;
+  try {
+    services_.store->JournalState(wb_->path(), wb_->DocumentForSave(wb_->UiState(ViewJson(), false)));
   } catch (const std::exception& e) {
     Error(fmt::format("journal: {}", e.what()));
   }
@@ -89,9 +279,7 @@ void Controller::ShowExternalOutput(const std::string& first_line) {
 }
 
 bool Controller::Busy() const {
-  const OptimizerState s = services_.optimizer->state();
-  return services_.evaluator->InFlight().has_value() || s == OptimizerState::kRunning ||
-         s == OptimizerState::kStepping;
+  return services_.evaluator->InFlight().has_value() || IsBusy(services_.optimizer->state());
 }
 
 bool Controller::TakeRedrawRequest() {
@@ -111,25 +299,15 @@ std::string Controller::Describe(const Design& d) const {
   return parts.size() == 1 ? parts[0] : fmt::format("{}, {}", parts[0], parts[1]);
 }
 
-bool Controller::Poll() {
-  bool changed = dirty_;
-  dirty_ = false;
-  for (EvaluationResult& r : services_.evaluator->TakeResults()) {
-    if (r.tag != tag_) continue;  // a document that has been closed
-    changed = true;
-    if (!r.error.empty()) {
-      Error(fmt::format("evaluation failed: {}", r.error));
-    } else if (r.evaluation && !r.evaluation->ok()) {
-      Warn(fmt::format("{}: {}", ToString(r.evaluation->status), r.evaluation->message));
-    } else if (r.evaluation && r.design == wb_->design()) {
-      wb_->RecordEvaluation(*r.evaluation);
-    }
-    Remember(std::move(r));
-  }
-  for (OptimizerEvent& e : services_.optimizer->TakeEvents()) {
+bool Controller::TakeOptimizerEvents() {
+  bool changed = false;
+  OptimizerDriver& opt = *services_.optimizer;
+  for (OptimizerEvent& e : opt.TakeEvents()) {
     changed = true;
     switch (e.kind) {
       case OptimizerEvent::Kind::kIteration: {
+        // Only a run this document prepared adds to it (never one of a document since closed).
+        if (!in_run_) break;
         const int k = e.record.k;
         const bool accepted = e.record.accepted;
         const Design d = e.record.design;
@@ -149,19 +327,63 @@ bool Controller::Poll() {
         }
         if (accepted) {
           if (auto err = wb_->SetDesign(d, fmt::format("optimizer iteration {}", k))) Error(*err);
+          optimizer_design_ = d;
           optimizer_status_ = fmt::format("iteration {} accepted", k);
         } else {
           optimizer_status_ = fmt::format("candidate of iteration {} rejected", k);
         }
         if (!e.record.note.empty()) optimizer_status_ += fmt::format(": {}", e.record.note);
+        busy_since_ = Now();  // the next iteration starts now
         break;
       }
       case OptimizerEvent::Kind::kStateChanged:
+        if (!e.message.empty()) optimizer_status_ = e.message;
+        if (HasEnded(e.state) && in_run_) {
+          in_run_ = false;
+          int last_k = run_start_k_;
+          for (const auto& rec : wb_->history())
+            if (rec.kind == "iteration" && rec.accepted) last_k = std::max(last_k, rec.k);
+          const int made = last_k - run_start_k_;
+          std::string why = e.message.empty() ? std::string(ToString(e.state)) : e.message;
+          std::string text = fmt::format("optimizer {} after {} iteration{} of this run: {}",
+                                         ToString(e.state), made, made == 1 ? "" : "s", why);
+          if (made == 0 && e.state != OptimizerState::kStopped) {
+            text += "; it made no progress from the design on screen (change the design or the "
+                    "settings, a / g, to go on)";
+          }
+          if (e.state == OptimizerState::kFailed)
+            Warn(text);
+          else
+            Info(text);
+        }
+        break;
       case OptimizerEvent::Kind::kMessage:
         if (!e.message.empty()) optimizer_status_ = e.message;
         break;
     }
   }
+  const bool busy = IsBusy(opt.state());
+  if (busy && !optimizer_was_busy_) busy_since_ = Now();
+  optimizer_was_busy_ = busy;
+  return changed;
+}
+
+bool Controller::Poll() {
+  bool changed = dirty_;
+  dirty_ = false;
+  for (EvaluationResult& r : services_.evaluator->TakeResults()) {
+    if (r.tag != tag_) continue;  // a document that has been closed
+    changed = true;
+    if (!r.error.empty()) {
+      Error(fmt::format("evaluation failed: {}", r.error));
+    } else if (r.evaluation && !r.evaluation->ok()) {
+      Warn(fmt::format("{}: {}", ToString(r.evaluation->status), r.evaluation->message));
+    } else if (r.evaluation && r.design == wb_->design()) {
+      wb_->RecordEvaluation(*r.evaluation);
+    }
+    Remember(std::move(r));
+  }
+  if (TakeOptimizerEvents()) changed = true;
   // Evaluate what the screen shows, unless it is known or on its way.
   const Design want = ShownDesign();
   if (Cached(want)) last_shown_ = want;
@@ -187,7 +409,10 @@ bool Controller::Poll() {
       changed = true;
     }
   }
-  JournalNewRecords();  // every new evaluation or iteration is on disk before the next frame
+  // Every new evaluation or iteration, and every change of the state on screen, is on disk before
+  // the next frame: records first, then the state they lead to.
+  JournalNewRecords();
+  JournalStateIfChanged();
   return changed;
 }
 
@@ -219,12 +444,16 @@ Snapshot Controller::MakeSnapshot(const DisplayCaps& display, int tick) const {
   }
   o.max_iterations = st.max_iterations;
   for (const auto& rec : wb_->history()) {
+    if (rec.kind != "iteration" && rec.kind != "rejected") continue;
+    // The counts of the records are the session's (the driver continues them across runs).
+    o.function_evaluations = std::max(o.function_evaluations, rec.function_evaluations);
+    o.gradient_evaluations = std::max(o.gradient_evaluations, rec.gradient_evaluations);
     if (rec.kind != "iteration") continue;
-    o.iteration = rec.k;
-    o.function_evaluations = rec.function_evaluations;
-    o.gradient_evaluations = rec.gradient_evaluations;
+    o.iteration = std::max(o.iteration, rec.k);
     if (rec.accepted) o.objective_history.push_back(rec.objective);
   }
+  o.in_run = opt.prepared() && !HasEnded(opt.state());
+  o.run_iteration = std::max(0, o.iteration - run_start_k_);
   o.state = std::string(ToString(opt.state()));
   o.status = optimizer_status_;
   // Status line.
@@ -234,17 +463,23 @@ Snapshot Controller::MakeSnapshot(const DisplayCaps& display, int tick) const {
     s.busy = true;
     s.activity = services_.evaluator->Activity();
     s.busy_seconds = services_.evaluator->BusySeconds();
-  } else if (opt.state() == OptimizerState::kRunning || opt.state() == OptimizerState::kStepping) {
+  } else if (IsBusy(opt.state())) {
     s.busy = true;
-    s.activity = fmt::format("optimizer {}", optimizer_status_);
+    s.activity = o.in_run ? fmt::format("optimizer: iteration {} ({} of {} in this run)",
+                                        o.iteration + 1, o.run_iteration + 1, o.max_iterations)
+                          : std::string("optimizer: evaluating the starting design");
+    s.busy_seconds = std::max(0.0, Now() - busy_since_);
   }
   s.message = message_;
   s.severity = severity_;
+  src.log = log_;
+  src.read_only = read_only_;
   if (prompt_) {
     PromptView& p = src.prompt;
     p.active = true;
     p.text = prompt_->text;
     p.error = prompt_->error;
+    p.error_short = prompt_->error_short;
     if (prompt_->kind == PromptKind::kValue) {
       const auto& info = DesignTable()[static_cast<std::size_t>(prompt_->var)];
       const auto i = static_cast<std::size_t>(prompt_->var);
@@ -262,13 +497,42 @@ Snapshot Controller::MakeSnapshot(const DisplayCaps& display, int tick) const {
     }
   }
   if (confirm_) {
-    src.confirm.active = true;
-    if (*confirm_ == ConfirmKind::kQuit) {
-      src.confirm.question = "Unsaved changes.";
-      src.confirm.choices = "y quit without saving · s save and quit · n stay";
-    } else {
-      src.confirm.question = "Unsaved changes.";
-      src.confirm.choices = "y discard them and open another file · n stay";
+    ConfirmView& c = src.confirm;
+    c.active = true;
+    const std::string journal_note =
+        read_only_ || wb_->path().empty()
+            ? std::string()
+            : fmt::format(" (the journal is kept as '{}.journal.discarded')", wb_->path());
+    switch (*confirm_) {
+      case ConfirmKind::kQuit:
+        c.question = fmt::format("Unsaved changes: quitting without saving loses {}{}.",
+                                 UnsavedSummary(), journal_note);
+        c.choices = "y quit without saving · s save and quit · n stay";
+        break;
+      case ConfirmKind::kOpen:
+        c.question = fmt::format("Unsaved changes: opening another file loses {}{}.",
+                                 UnsavedSummary(), journal_note);
+        c.choices = "y discard them and open another file · n stay";
+        break;
+      case ConfirmKind::kReplace:
+        c.question = fmt::format(
+            "'{}' is another session file: replace it? Its contents are kept as '{}.replaced.bak'.",
+            confirm_path_, confirm_path_);
+        c.choices = "y replace it · n choose another name";
+        break;
+      case ConfirmKind::kLocked:
+        c.question = fmt::format(
+            "'{}' is in use by {}. Read-only: view and try things here, nothing is saved to it "
+            "(S saves a copy).",
+            wb_->path(), lock_holder_);
+        c.choices = "r open read-only · q cancel";
+        break;
+      case ConfirmKind::kOpenLocked:
+        c.question = fmt::format(
+            "'{}' is in use by {}. Read-only: view and try things here, nothing is saved to it.",
+            confirm_path_, confirm_holder_);
+        c.choices = "r open it read-only · n stay here";
+        break;
     }
   }
   src.display = display;
@@ -277,8 +541,7 @@ Snapshot Controller::MakeSnapshot(const DisplayCaps& display, int tick) const {
 }
 
 bool Controller::EditAllowed() {
-  const OptimizerState s = services_.optimizer->state();
-  if (s == OptimizerState::kRunning || s == OptimizerState::kStepping) {
+  if (IsBusy(services_.optimizer->state())) {
     Warn("the optimizer is running: pause it (r) or stop it (x) before editing.");
     return false;
   }
@@ -338,9 +601,22 @@ void Controller::HistoryStep(int direction) {
     }
     view_.history_cursor = next;
   }
+  // No count here: the history grows while it is browsed, and the header shows the live count.
   const IterationRecord& r = wb_->history()[static_cast<std::size_t>(*view_.history_cursor)];
-  Info(fmt::format("history {}/{}: {} k={}; Enter restores it, Esc returns",
-                   *view_.history_cursor + 1, n, r.kind, r.k));
+  Info(fmt::format("history entry {}: {} k={}; Enter restores it, Esc returns",
+                   *view_.history_cursor + 1, r.kind, r.k));
+}
+
+void Controller::PrepareOptimizer(const std::string& why) {
+  LeaveHistory();
+  OptimizerDriver& opt = *services_.optimizer;
+  opt.Prepare(wb_->problem(), wb_->design(), wb_->document().bounds, wb_->settings(),
+              wb_->history());
+  optimizer_design_ = wb_->design();
+  optimizer_settings_ = sessions::StateToJson({wb_->design(), wb_->settings(), {}})["optimizer"].dump();
+  run_start_k_ = CountsSoFar(wb_->history()).k;
+  in_run_ = true;
+  if (!why.empty()) Info(why);
 }
 
 void Controller::OptimizerCommand(char32_t key) {
@@ -349,39 +625,87 @@ void Controller::OptimizerCommand(char32_t key) {
     Warn(fmt::format("optimizer not available yet: {}", opt.unavailable_reason()));
     return;
   }
+  TakeOptimizerEvents();
   const OptimizerState s = opt.state();
-  const bool busy = s == OptimizerState::kRunning || s == OptimizerState::kStepping;
-  auto prepare_if_needed = [&] {
-    if (!opt.prepared()) {
-      LeaveHistory();
-      opt.Prepare(wb_->problem(), wb_->design(), wb_->document().bounds, wb_->settings(),
-                  wb_->history());
-    }
-  };
-  if (key == U'n') {
-    if (busy) {
-      Info("the optimizer is already computing an iteration");
-      return;
-    }
-    prepare_if_needed();
-    opt.Step();
-    Info("optimizer: one iteration");
-  } else if (key == U'r') {
-    if (busy) {
-      opt.Pause();
-      Info("optimizer: pausing after this iteration");
-    } else {
-      prepare_if_needed();
-      opt.Run();
-      Info("optimizer: running (r pauses, x stops)");
-    }
-  } else if (key == U'x') {
-    if (!opt.prepared()) {
-      Info("the optimizer is not running");
+  const bool busy = IsBusy(s);
+  if (key == U'x') {
+    if (!opt.prepared() || HasEnded(s)) {
+      Info(HasEnded(s) ? fmt::format("the optimizer has already {}", ToString(s))
+                       : std::string("the optimizer is not running"));
       return;
     }
     opt.Stop();
-    Info("optimizer: stopped");
+    Info("optimizer: stopped (the accepted iterations stay; n or r starts a new run)");
+    return;
+  }
+  if (busy) {
+    if (key == U'r') {
+      opt.Pause();
+      Info("optimizer: pausing after this iteration");
+    } else {
+      Info("the optimizer is already computing an iteration");
+    }
+    return;
+  }
+  // Where does the next iteration start? From the design on screen, always: a new run when there
+  // is none, when the last one ended, or when the design or the settings changed while paused.
+  std::string why;
+  if (!opt.prepared()) {
+    why = "";
+  } else if (HasEnded(s)) {
+    why = fmt::format("the previous run {}; a new run starts from the design on screen",
+                      ToString(s));
+  } else {
+    const std::string settings_now =
+        sessions::StateToJson({wb_->design(), wb_->settings(), {}})["optimizer"].dump();
+    if (!(wb_->design() == optimizer_design_)) {
+      why = "the design was changed while paused: the next iteration starts from the design on "
+            "screen";
+    } else if (settings_now != optimizer_settings_) {
+      why = "the settings were changed while paused: the run restarts with them from the design "
+            "on screen";
+    }
+  }
+  const bool restart = !opt.prepared() || !why.empty();
+  if (restart) PrepareOptimizer("");
+  if (key == U'n') {
+    opt.Step();
+    Info(why.empty() ? std::string("optimizer: one iteration") : "optimizer: one iteration; " + why);
+  } else {
+    opt.Run();
+    Info(why.empty() ? std::string("optimizer: running (r pauses, x stops)")
+                     : "optimizer: running (r pauses, x stops); " + why);
+  }
+}
+
+void Controller::HandleLogKey(const Key& key) {
+  using C = Key::Code;
+  switch (key.code) {
+    case C::kUp:
+      ++view_.log_scroll;
+      return;
+    case C::kDown:
+      view_.log_scroll = std::max(0, view_.log_scroll - 1);
+      return;
+    case C::kPageUp:
+      view_.log_scroll += 10;
+      return;
+    case C::kPageDown:
+      view_.log_scroll = std::max(0, view_.log_scroll - 10);
+      return;
+    case C::kHome:
+      view_.log_scroll = 1 << 20;  // the renderer clamps it to the oldest line
+      return;
+    case C::kEnd:
+      view_.log_scroll = 0;
+      return;
+    default:
+      break;
+  }
+  if (key.code == C::kEscape || key.Is(U'l') || key.Is(U'q') || key.Is(kCtrlC) ||
+      key.code == C::kEnter) {
+    view_.log = false;
+    view_.log_scroll = 0;
   }
 }
 
@@ -398,6 +722,10 @@ void Controller::HandleKey(const Key& key) {
   }
   if (prompt_) {
     HandlePromptKey(key);
+    return;
+  }
+  if (view_.log) {
+    HandleLogKey(key);
     return;
   }
   using C = Key::Code;
@@ -441,7 +769,7 @@ void Controller::HandleKey(const Key& key) {
         return;
       }
       if (!EditAllowed()) return;
-      prompt_ = Prompt{PromptKind::kValue, view_.selected, "", ""};
+      prompt_ = Prompt{PromptKind::kValue, view_.selected, "", "", ""};
       return;
     case C::kBackspace:
     case C::kDelete:
@@ -499,10 +827,23 @@ void Controller::HandleKey(const Key& key) {
           Info("nothing to redo");
       }
       return;
-    case U'v':
+    case U'v': {
       view_.chart_layout =
           view_.chart_layout == ChartLayout::kGrid ? ChartLayout::kSingle : ChartLayout::kGrid;
+      view_.layout_chosen = true;
+      if (view_.chart_layout == ChartLayout::kGrid) {
+        Snapshot probe = MakeSnapshot({}, 0);
+        if (!ChartGridFitsScreen(probe, screen_.w, screen_.h)) {
+          Info(fmt::format("the 2×2 grid does not fit {}×{}: one chart is shown until the "
+                           "terminal is larger (← → choose it)",
+                           screen_.w, screen_.h));
+          return;
+        }
+      }
+      Info(view_.chart_layout == ChartLayout::kGrid ? "the four charts as a 2×2 grid"
+                                                    : "one chart (← → choose it)");
       return;
+    }
     case U't':
       view_.compact_main = view_.compact_main == CompactMain::kCharts ? CompactMain::kTimeHistory
                                                                       : CompactMain::kCharts;
@@ -514,6 +855,10 @@ void Controller::HandleKey(const Key& key) {
       return;
     case U'm':
       view_.maneuver = 1 - view_.maneuver;
+      return;
+    case U'l':
+      view_.log = true;
+      view_.log_scroll = 0;
       return;
     case U'g':
     case U'G': {
@@ -550,20 +895,29 @@ void Controller::HandleKey(const Key& key) {
       HistoryStep(+1);
       return;
     case U's':
-      if (wb_->path().empty()) {
-        prompt_ = Prompt{PromptKind::kSaveAs, 0, "", ""};
+      if (read_only_ && !wb_->path().empty()) {
+        Warn(fmt::format("read-only: '{}' is in use by {}; S saves a copy under another name.",
+                         wb_->path(), lock_holder_));
+      } else if (wb_->path().empty()) {
+        prompt_ = Prompt{PromptKind::kSaveAs, 0, "", "", ""};
       } else {
         Save(wb_->path(), false);
       }
       return;
     case U'S':
-      prompt_ = Prompt{PromptKind::kSaveAs, 0, wb_->path(), ""};
+      prompt_ = Prompt{PromptKind::kSaveAs, 0, read_only_ ? std::string() : wb_->path(), "", ""};
       return;
     case U'o':
+      TakeOptimizerEvents();  // what the optimizer made counts as unsaved work
+      if (IsBusy(services_.optimizer->state())) {
+        Warn("the optimizer is running: stop it (x) or pause it (r) before opening another file.");
+        return;
+      }
+      discard_on_open_ = false;
       if (wb_->modified()) {
         confirm_ = ConfirmKind::kOpen;
       } else {
-        prompt_ = Prompt{PromptKind::kOpen, 0, "", ""};
+        prompt_ = Prompt{PromptKind::kOpen, 0, "", "", ""};
       }
       return;
     case U'?':
@@ -571,10 +925,11 @@ void Controller::HandleKey(const Key& key) {
       return;
     case U'q':
     case kCtrlC:
+      TakeOptimizerEvents();
       if (wb_->modified())
         confirm_ = ConfirmKind::kQuit;
       else
-        quit_ = true;
+        Quit(false);
       return;
     case kCtrlL:
       redraw_ = true;
@@ -593,38 +948,77 @@ void Controller::HandleKey(const Key& key) {
 
 void Controller::HandleConfirmKey(const Key& key) {
   const ConfirmKind kind = *confirm_;
-  const bool yes = key.Is(U'y') || key.Is(U'Y');
-  const bool save = key.Is(U's') && kind == ConfirmKind::kQuit;
-  const bool no = key.Is(U'n') || key.Is(U'N') || key.code == Key::Code::kEscape;
-  if (!yes && !save && !no) return;  // the question stays until it is answered
-  confirm_.reset();
-  if (no) {
-    Info("cancelled");
-    return;
-  }
-  if (kind == ConfirmKind::kQuit) {
-    if (save) {
-      if (wb_->path().empty()) {
-        prompt_ =
-            Prompt{PromptKind::kSaveAs, 0, "", "choose a file; the workbench quits after saving"};
-        quit_after_save_ = true;
-        return;
+  const bool cancel = key.Is(U'n') || key.Is(U'N') || key.code == Key::Code::kEscape ||
+                      key.Is(kCtrlC) || (key.Is(U'q') && kind != ConfirmKind::kQuit);
+  switch (kind) {
+    case ConfirmKind::kLocked:
+      if (key.Is(U'r') || key.Is(U'R')) {
+        confirm_.reset();
+        Warn(fmt::format("read-only: '{}' is in use by {}; nothing is saved to it (S saves a copy)",
+                         wb_->path(), lock_holder_));
+      } else if (cancel) {
+        confirm_.reset();
+        quit_ = true;
       }
-      Save(wb_->path(), true);
       return;
-    }
-    quit_ = true;
-    return;
+    case ConfirmKind::kOpenLocked:
+      if (key.Is(U'r') || key.Is(U'R')) {
+        confirm_.reset();
+        Open(confirm_path_, /*read_only=*/true);
+      } else if (cancel) {
+        confirm_.reset();
+        Info("cancelled");
+      }
+      return;
+    case ConfirmKind::kReplace:
+      if (key.Is(U'y') || key.Is(U'Y')) {
+        confirm_.reset();
+        const bool then_quit = quit_after_save_;
+        quit_after_save_ = false;
+        Save(confirm_path_, then_quit);
+      } else if (cancel) {
+        confirm_.reset();
+        prompt_ = Prompt{PromptKind::kSaveAs, 0, confirm_path_, "choose another name", ""};
+      }
+      return;
+    case ConfirmKind::kQuit:
+      if (key.Is(U'y') || key.Is(U'Y')) {
+        confirm_.reset();
+        Quit(true);
+      } else if (key.Is(U's') || key.Is(U'S')) {
+        confirm_.reset();
+        if (wb_->path().empty() || read_only_) {
+          prompt_ = Prompt{PromptKind::kSaveAs, 0, "",
+                           "choose a file; the workbench quits after saving", ""};
+          quit_after_save_ = true;
+          return;
+        }
+        Save(wb_->path(), true);
+      } else if (cancel || key.Is(U'q')) {
+        confirm_.reset();
+        Info("cancelled");
+      }
+      return;
+    case ConfirmKind::kOpen:
+      if (key.Is(U'y') || key.Is(U'Y')) {
+        confirm_.reset();
+        discard_on_open_ = true;
+        prompt_ = Prompt{PromptKind::kOpen, 0, "", "", ""};
+      } else if (cancel) {
+        confirm_.reset();
+        Info("cancelled");
+      }
+      return;
   }
-  prompt_ = Prompt{PromptKind::kOpen, 0, "", ""};
 }
 
 void Controller::HandlePromptKey(const Key& key) {
   Prompt& p = *prompt_;
   using C = Key::Code;
-  if (key.code == C::kEscape) {
+  if (key.code == C::kEscape || key.Is(kCtrlC)) {
     prompt_.reset();
     quit_after_save_ = false;
+    discard_on_open_ = false;
     Info("cancelled");
     return;
   }
@@ -635,6 +1029,7 @@ void Controller::HandlePromptKey(const Key& key) {
   if (key.code == C::kBackspace || key.code == C::kDelete) {
     PopCodePoint(p.text);
     p.error.clear();
+    p.error_short.clear();
     return;
   }
   if (key.code != C::kChar) return;
@@ -645,25 +1040,37 @@ void Controller::HandlePromptKey(const Key& key) {
   if (key.ch < 0x20 || key.ch == 0x7f) return;
   if (p.text.size() < 512) AppendUtf8(p.text, key.ch);
   p.error.clear();
+  p.error_short.clear();
 }
 
 void Controller::SubmitPrompt() {
   Prompt p = *prompt_;
+  auto refuse = [&](std::string error, std::string error_short) {
+    prompt_->error = error;
+    prompt_->error_short = std::move(error_short);
+    // Kept whole in the log: the status line may have room for the short form only.
+    log_.push_back({TimeOfDay(), Severity::kWarning, std::move(error)});
+    if (log_.size() > kLogSize) log_.erase(log_.begin());
+  };
   switch (p.kind) {
     case PromptKind::kValue: {
-      const auto v = ParseNumber(p.text);
-      if (!v) {
-        prompt_->error = p.text.empty() ? "type a number (Esc cancels)"
-                                        : fmt::format("'{}' is not a number", p.text);
+      const ParsedNumber parsed = ParseNumber(p.text);
+      if (!parsed.value) {
+        refuse(parsed.error, parsed.error);
         return;
       }
-      if (auto err = wb_->SetValue(p.var, *v)) {
-        prompt_->error = *err;
+      const double v = *parsed.value;
+      const auto i = static_cast<std::size_t>(p.var);
+      const double lo = wb_->document().bounds.lower[i], hi = wb_->document().bounds.upper[i];
+      if (auto err = wb_->SetValue(p.var, v)) {
+        refuse(*err, v < lo || v > hi
+                         ? fmt::format("outside {} .. {}", FormatShort(lo, 4), FormatShort(hi, 4))
+                         : std::string("refused (l shows why)"));
         return;
       }
       prompt_.reset();
-      last_edit_ = fmt::format("{} = {}", VarName(p.var), FormatValue(*v));
-      Info(fmt::format("{} set to {}", VarName(p.var), FormatValue(*v)));
+      last_edit_ = fmt::format("{} = {}", VarName(p.var), FormatValue(v));
+      Info(fmt::format("{} set to {}", VarName(p.var), FormatValue(v)));
       return;
     }
     case PromptKind::kSaveAs: {
@@ -671,8 +1078,14 @@ void Controller::SubmitPrompt() {
         prompt_->error = "type a file name (Esc cancels)";
         return;
       }
-      prompt_.reset();
       const bool then_quit = quit_after_save_;
+      if (p.text != wb_->path() && services_.store->Exists(p.text)) {
+        prompt_.reset();
+        confirm_path_ = p.text;
+        confirm_ = ConfirmKind::kReplace;  // quit_after_save_ stays for the answer
+        return;
+      }
+      prompt_.reset();
       quit_after_save_ = false;
       Save(p.text, then_quit);
       return;
@@ -683,16 +1096,18 @@ void Controller::SubmitPrompt() {
         return;
       }
       prompt_.reset();
-      Open(p.text);
+      TryOpen(p.text);
       return;
     }
   }
 }
 
 nlohmann::json Controller::ViewJson() const {
-  return {{"selected", VarName(view_.selected)},
+  return {{"selected", VarKey(view_.selected)},
           {"focused_chart", view_.focused_chart},
-          {"chart_layout", view_.chart_layout == ChartLayout::kGrid ? "grid" : "single"},
+          {"chart_layout", !view_.layout_chosen                         ? "auto"
+                           : view_.chart_layout == ChartLayout::kGrid ? "grid"
+                                                                      : "single"},
           {"compact_main", view_.compact_main == CompactMain::kCharts ? "charts" : "time-history"},
           {"compact_side",
            view_.compact_side == CompactSide::kConstraints ? "constraints" : "optimizer"},
@@ -701,8 +1116,8 @@ nlohmann::json Controller::ViewJson() const {
 
 void Controller::ApplyViewJson(const nlohmann::json& ui, Size screen) {
   view_ = ViewState{};
-  view_.chart_layout =
-      screen.w >= 120 && screen.h >= 36 ? ChartLayout::kGrid : ChartLayout::kSingle;
+  // The layout follows the terminal (and its resizes) until the user chooses one with v.
+  view_.chart_layout = DefaultLayout(screen);
   if (!ui.is_object()) return;
   auto str = [&](const char* key) {
     return ui.contains(key) && ui[key].is_string() ? ui[key].get<std::string>() : "";
@@ -712,45 +1127,141 @@ void Controller::ApplyViewJson(const nlohmann::json& ui, Size screen) {
     view_.focused_chart = std::clamp(ui["focused_chart"].get<int>(), 0, 3);
   if (str("chart_layout") == "grid") view_.chart_layout = ChartLayout::kGrid;
   if (str("chart_layout") == "single") view_.chart_layout = ChartLayout::kSingle;
+  view_.layout_chosen = str("chart_layout") == "grid" || str("chart_layout") == "single";
   if (str("compact_main") == "time-history") view_.compact_main = CompactMain::kTimeHistory;
   if (str("compact_side") == "optimizer") view_.compact_side = CompactSide::kOptimizer;
   if (str("maneuver") == "pitch") view_.maneuver = 1;
 }
 
 void Controller::Save(const std::string& path, bool then_quit) {
+  const std::string old = wb_->path();
+  const bool same = path == old && !read_only_;
+  bool locked_here = false;
   try {
+    if (!same) {
+      // Another file: this workbench holds it from now on (nothing else may write it behind us).
+      const LockStatus lock = services_.store->Lock(path);
+      if (!lock.locked) {
+        Error(fmt::format("Cannot save session file '{}': it is in use by {}.", path, lock.holder));
+        return;
+      }
+      locked_here = true;
+      if (!lock.notice.empty()) Info(lock.notice);
+    }
     const std::string notice =
         services_.store->Save(path, wb_->DocumentForSave(wb_->UiState(ViewJson())));
+    if (!same && !old.empty() && !read_only_) {
+      // The old file stays as it was saved; its journal holds nothing the new file lacks.
+      services_.store->DiscardJournal(old, false);
+      services_.store->Unlock(old);
+    }
     wb_->set_path(path);
+    read_only_ = false;
+    lock_holder_.clear();
     wb_->MarkSaved();
+    MarkSavedBaseline();
     Info(notice.empty() ? fmt::format("saved {}", path) : fmt::format("saved {}; {}", path, notice));
     if (then_quit) quit_ = true;
   } catch (const std::exception& e) {
+    if (locked_here) services_.store->Unlock(path);
     Error(e.what());
   }
 }
 
-void Controller::Open(const std::string& path) {
+void Controller::TryOpen(const std::string& path) {
+  if (path == wb_->path()) {
+    Info(fmt::format("'{}' is the session open now", path));
+    return;
+  }
+  if (!services_.store->Exists(path)) {
+    Error(fmt::format("Session file '{}' does not exist.", path));
+    return;
+  }
   try {
-    WorkbenchDocument doc = services_.store->Load(path);
+    const LockStatus lock = services_.store->Lock(path);
+    if (!lock.locked) {
+      confirm_path_ = path;
+      confirm_holder_ = lock.holder;
+      confirm_ = ConfirmKind::kOpenLocked;
+      return;
+    }
+    if (!lock.notice.empty()) Info(lock.notice);
+  } catch (const std::exception& e) {
+    Error(e.what());
+    return;
+  }
+  Open(path, /*read_only=*/false);
+}
+
+void Controller::Open(const std::string& path, bool read_only) {
+  const std::string old = wb_->path();
+  try {
+    WorkbenchDocument doc =
+        read_only ? services_.store->LoadSaved(path) : services_.store->Load(path);
     hq::ChartSet charts = services_.store->Charts(path, doc);
-    const std::string message = doc.load_message;
     auto wb = std::make_unique<Workbench>(std::move(doc), charts, path);
-    charts_ = std::move(charts);
+    // The run belongs to the document being closed: stopped, and whatever it still reports is
+    // dropped (it must not enter the new document or its journal).
     if (services_.optimizer->prepared()) services_.optimizer->Stop();
+    (void)services_.optimizer->TakeEvents();
+    optimizer_was_busy_ = false;
+    in_run_ = false;
+    if (!old.empty() && !read_only_) {
+      const std::string where =
+          services_.store->DiscardJournal(old, discard_on_open_ && wb_->modified());
+      if (!where.empty()) Info(fmt::format("'{}': {}", old, where));
+      services_.store->Unlock(old);
+    }
+    discard_on_open_ = false;
+    charts_ = std::move(charts);
     wb_ = std::move(wb);
     ++tag_;
     cache_.clear();
     last_shown_.reset();
+    read_only_ = read_only;
+    lock_holder_ = read_only ? confirm_holder_ : std::string();
+    optimizer_status_.clear();
     ApplyViewJson(wb_->document().ui_state, screen_);
-    Info(message.empty() ? fmt::format("opened {}", path) : fmt::format("opened {}: {}", path, message));
+    MarkSavedBaseline();
+    if (wb_->document().recovered_unsaved) wb_->MarkModified();
+    for (const std::string& m : wb_->document().load_messages) Info(m);
+    const std::string& message = wb_->document().load_message;
+    std::string opened = fmt::format("opened {}", path);
+    if (read_only) opened += fmt::format(" read-only (in use by {})", lock_holder_);
+    Info(message.empty() ? opened : fmt::format("{}: {}", opened, message));
   } catch (const std::exception& e) {
+    if (!read_only && path != old) services_.store->Unlock(path);
     Error(e.what());
   }
 }
 
+void Controller::Quit(bool discard_unsaved) {
+  // The journal is for crashes: a deliberate quit leaves nothing to replay. Unsaved work the user
+  // chose to discard is moved aside (recoverable by hand), not deleted; a journal of derived
+  // records only (evaluations, the view) is removed.
+  if (!read_only_ && !wb_->path().empty()) {
+    try {
+      const std::string where =
+          services_.store->DiscardJournal(wb_->path(), discard_unsaved && wb_->modified());
+      if (!where.empty()) Info(where);
+    } catch (const std::exception& e) {
+      Error(e.what());
+    }
+  }
+  quit_ = true;
+}
+
 std::string Controller::SaveJournal() {
   try {
+    if (read_only_) {
+      if (!wb_->modified()) return "nothing needed saving (the session was open read-only)";
+      // Not into the session another program holds: a file of its own.
+      const std::string where =
+          services_.store->SaveJournal("", wb_->DocumentForSave(wb_->UiState(ViewJson())));
+      return fmt::format("the changes made in the read-only view were saved to {}", where);
+    }
+    JournalNewRecords();
+    JournalStateIfChanged();
     const std::string where =
         services_.store->SaveJournal(wb_->path(), wb_->DocumentForSave(wb_->UiState(ViewJson())));
     return fmt::format("the session was saved to {}", where);

@@ -8,6 +8,7 @@
 /// synchronous evaluator.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -29,6 +30,8 @@ struct Services {
   OptimizerDriver* optimizer = nullptr;
   const SessionStore* store = nullptr;
   std::shared_ptr<const ResponseOverlay> overlay;  ///< for evaluations handed over by the optimizer
+  /// Monotonic seconds (the busy timer); null: std::chrono::steady_clock.
+  std::function<double()> clock;
 };
 
 class Controller {
@@ -61,8 +64,20 @@ class Controller {
   /// An evaluation or an optimizer iteration is in progress (the screen animates).
   bool Busy() const;
   /// The terminal's size changed (the default chart layout of a newly opened document depends on
-  /// it).
-  void SetScreen(Size screen) { screen_ = screen; }
+  /// it; the grid is shown only where it fits).
+  void SetScreen(Size screen);
+  /// The session file is held by another program (`holder` says who, SessionStore::Lock): the
+  /// workbench asks whether to view it read-only or to cancel (quit).
+  void AskReadOnly(const std::string& holder);
+  /// The session's lock could not be taken (`reason`, e.g. no permission in its folder): it is
+  /// shown read-only.
+  void OpenReadOnly(const std::string& reason);
+  /// Shows a message (and logs it), e.g. a stale lock that was taken over at start.
+  void Notify(Severity severity, std::string message);
+  /// Nothing is saved here: another program holds the session, or the user chose to view it.
+  bool read_only() const { return read_only_; }
+  /// The message log, oldest first.
+  const std::vector<LogLine>& log() const { return log_; }
 
   const Workbench& workbench() const { return *wb_; }
   const ViewState& view() const { return view_; }
@@ -84,21 +99,20 @@ class Controller {
     int var = 0;
     std::string text;
     std::string error;
+    std::string error_short;
   };
-  enum class ConfirmKind { kQuit, kOpen };
+  enum class ConfirmKind {
+    kQuit,        ///< q with unsaved changes
+    kOpen,        ///< o with unsaved changes
+    kReplace,     ///< save as onto another session's file
+    kLocked,      ///< at start: the session is held by another program
+    kOpenLocked,  ///< o onto a session held by another program
+  };
 
-  void Info(std::string m) {
-    message_ = std::move(m);
-    severity_ = Severity::kInfo;
-  }
-  void Warn(std::string m) {
-    message_ = std::move(m);
-    severity_ = Severity::kWarning;
-  }
-  void Error(std::string m) {
-    message_ = std::move(m);
-    severity_ = Severity::kError;
-  }
+  void Info(std::string m) { Notify(Severity::kInfo, std::move(m)); }
+  void Warn(std::string m) { Notify(Severity::kWarning, std::move(m)); }
+  void Error(std::string m) { Notify(Severity::kError, std::move(m)); }
+  double Now() const;
 
   void HandlePromptKey(const Key& key);
   void HandleConfirmKey(const Key& key);
@@ -107,8 +121,21 @@ class Controller {
   void LeaveHistory();
   void Nudge(int direction);
   void Save(const std::string& path, bool then_quit);
-  void Open(const std::string& path);
+  void Open(const std::string& path, bool read_only);
+  void TryOpen(const std::string& path);
+  void Quit(bool discard_unsaved);
+  /// Takes the optimizer's events into the document (Poll's first part).
+  bool TakeOptimizerEvents();
   void OptimizerCommand(char32_t key);
+  void PrepareOptimizer(const std::string& why);
+  /// The state journaled last (or that of the file as opened), as JSON text.
+  std::string StateText() const;
+  void JournalStateIfChanged();
+  /// Marks the current document as what its file holds (after opening or saving).
+  void MarkSavedBaseline();
+  /// What quitting now would lose, in words ("changes to k_p and a1, 3 history records").
+  std::string UnsavedSummary() const;
+  void HandleLogKey(const Key& key);
   void HistoryStep(int direction);
   void Remember(EvaluationResult r);
   nlohmann::json ViewJson() const;
@@ -121,6 +148,24 @@ class Controller {
   ViewState view_;
   std::optional<Prompt> prompt_;
   std::optional<ConfirmKind> confirm_;
+  std::string confirm_path_;    ///< the file a kReplace / kOpenLocked question is about
+  std::string confirm_holder_;  ///< who holds confirm_path_ (kOpenLocked)
+  std::string lock_holder_;   ///< who holds the session when read_only_
+  bool read_only_ = false;
+  bool discard_on_open_ = false;  ///< kOpen was answered "discard": the old journal goes aside
+  std::vector<LogLine> log_;
+  std::string journaled_state_;  ///< StateText() as last journaled (or as opened / saved)
+  // What the file holds (the baseline of UnsavedSummary).
+  Design saved_design_;
+  std::string saved_settings_;
+  std::size_t saved_history_ = 0;
+  // Where the prepared optimizer run is: edits while paused restart it from the screen's design.
+  Design optimizer_design_;
+  std::string optimizer_settings_;
+  int run_start_k_ = 0;
+  bool in_run_ = false;  ///< a run of this document was prepared and has not ended
+  bool optimizer_was_busy_ = false;
+  double busy_since_ = 0;  ///< when the optimizer's current iteration began (Now())
   std::vector<EvaluationResult> cache_;  ///< most recently used last
   std::optional<Design> last_shown_;     ///< the design of the evaluation the panels showed last
   std::uint64_t tag_ = 1;  ///< document generation: results of a closed document are dropped

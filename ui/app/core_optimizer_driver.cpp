@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <condition_variable>
+#include <cstdint>
 #include <deque>
 #include <mutex>
 #include <optional>
@@ -39,11 +40,12 @@ class CoreOptimizerDriver final : public OptimizerDriver {
     r.start = start;
     r.bounds = bounds;
     r.settings = settings;
-    int last_k = 0;
-    for (const auto& h : history) {
-      if (h.accepted && h.kind == "iteration") last_k = std::max(last_k, h.k);
-    }
-    r.k_offset = last_k;
+    // The session's counts go on from the last run's (each optimizer counts from 0).
+    const SessionCounts so_far = CountsSoFar(history);
+    r.k_offset = so_far.k;
+    r.evaluations_offset = so_far.function_evaluations;
+    r.gradients_offset = so_far.gradient_evaluations;
+    ++run_;  // whatever the previous run still reports is dropped
     prepare_ = std::move(r);
     mode_ = Mode::kPause;
     SetState(OptimizerState::kStepping, "preparing: evaluating the starting design");
@@ -63,6 +65,7 @@ class CoreOptimizerDriver final : public OptimizerDriver {
   }
   void Stop() override {
     std::lock_guard<std::mutex> lock(mutex_);
+    ++run_;  // an iteration that completes while being cancelled is not reported
     if (optimizer_) optimizer_->RequestCancel();
     prepare_.reset();
     mode_ = Mode::kPause;
@@ -100,6 +103,8 @@ class CoreOptimizerDriver final : public OptimizerDriver {
     DesignBounds bounds;
     OptimizerSettings settings;
     int k_offset = 0;
+    int evaluations_offset = 0;
+    int gradients_offset = 0;
   };
 
   void Command(Mode m) {
@@ -124,8 +129,9 @@ class CoreOptimizerDriver final : public OptimizerDriver {
     if (wakeup_) wakeup_();
   }
 
-  void Push(OptimizerEvent e) {
+  void Push(OptimizerEvent e, std::uint64_t run) {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (run != run_) return;  // a run that was stopped or replaced
     events_.push_back(std::move(e));
     if (wakeup_) wakeup_();
   }
@@ -156,14 +162,16 @@ class CoreOptimizerDriver final : public OptimizerDriver {
           SetState(OptimizerState::kFailed, "cannot start the optimizer: " + error);
           continue;
         }
-        k_offset_ = r.k_offset;
-        opt->SetRecordCallback([this, raw = opt.get()](const IterationRecord& rec) {
+        opt->SetRecordCallback([this, raw = opt.get(), r_offsets = r,
+                                run = run_](const IterationRecord& rec) {
           OptimizerEvent e;
           e.kind = OptimizerEvent::Kind::kIteration;
           e.record = rec;
-          e.record.k += k_offset_;
+          e.record.k += r_offsets.k_offset;
+          e.record.function_evaluations += r_offsets.evaluations_offset;
+          e.record.gradient_evaluations += r_offsets.gradients_offset;
           if (rec.accepted) e.evaluation = std::make_shared<const Evaluation>(raw->current());
-          Push(std::move(e));
+          Push(std::move(e), run);
         });
         optimizer_ = std::move(opt);
         if (stop_requested_) {
@@ -219,7 +227,7 @@ class CoreOptimizerDriver final : public OptimizerDriver {
   bool quit_ = false;
   bool stop_requested_ = false;
   bool preparing_ = false;
-  int k_offset_ = 0;
+  std::uint64_t run_ = 0;  ///< the prepared run; events of earlier runs are dropped
   OptimizerState state_ = OptimizerState::kIdle;
   std::deque<OptimizerEvent> events_;
   std::function<void()> wakeup_;

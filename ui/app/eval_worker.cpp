@@ -26,6 +26,7 @@ void EvalWorker::Request(EvaluationRequest r) {
     }
     if (running_) cancel_ = true;
     pending_ = std::move(r);
+    requested_ = std::chrono::steady_clock::now();
   }
   cv_.notify_all();
 }
@@ -54,7 +55,7 @@ std::string EvalWorker::Activity() const {
 double EvalWorker::BusySeconds() const {
   std::lock_guard lock(mu_);
   if (!running_ && !pending_) return 0.0;
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - requested_).count();
 }
 
 void EvalWorker::Loop() {

@@ -87,6 +87,9 @@ class EvalWorker final : public Evaluator {
   std::optional<EvaluationRequest> pending_;
   std::optional<EvaluationRequest> running_;
   std::chrono::steady_clock::time_point started_;
+  /// When the design now wanted was requested: the busy time the user sees counts from there (not
+  /// from the start of an earlier job).
+  std::chrono::steady_clock::time_point requested_;
   std::vector<EvaluationResult> results_;
   std::atomic<bool> cancel_{false};
   std::atomic<bool> stop_{false};

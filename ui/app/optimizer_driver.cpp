@@ -1,5 +1,7 @@
 #include "ui/app/optimizer_driver.hpp"
 
+#include <algorithm>
+
 namespace rotorhq::ui {
 
 std::string_view ToString(OptimizerState s) {
@@ -47,6 +49,18 @@ class UnavailableOptimizer final : public OptimizerDriver {
 };
 
 }  // namespace
+
+SessionCounts CountsSoFar(const std::vector<IterationRecord>& history) {
+  SessionCounts c;
+  for (const auto& h : history) {
+    if (h.accepted && h.kind == "iteration") c.k = std::max(c.k, h.k);
+    if (h.kind == "iteration" || h.kind == "rejected") {
+      c.function_evaluations = std::max(c.function_evaluations, h.function_evaluations);
+      c.gradient_evaluations = std::max(c.gradient_evaluations, h.gradient_evaluations);
+    }
+  }
+  return c;
+}
 
 std::unique_ptr<OptimizerDriver> MakeUnavailableOptimizer(std::string reason) {
   return std::make_unique<UnavailableOptimizer>(std::move(reason));

@@ -77,6 +77,16 @@ class OptimizerDriver {
   virtual void SetWakeup(std::function<void()> wakeup) = 0;
 };
 
+/// Where a session's counts stand: the k of its last accepted iteration and its function and
+/// gradient evaluations so far. Each run's optimizer counts from 0; the driver adds these, so that
+/// the session's numbers go on across runs.
+struct SessionCounts {
+  int k = 0;
+  int function_evaluations = 0;
+  int gradient_evaluations = 0;
+};
+SessionCounts CountsSoFar(const std::vector<IterationRecord>& history);
+
 /// A driver without an optimizer: available() is false and `reason` is shown when the user presses
 /// n, r or x. It never reports an iteration.
 std::unique_ptr<OptimizerDriver> MakeUnavailableOptimizer(std::string reason);

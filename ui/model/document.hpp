@@ -40,6 +40,11 @@ struct WorkbenchDocument {
   /// Not saved: what loading the file had to say (a journal replayed, an upgrade, unknown keys),
   /// shown once in the status line.
   std::string load_message;
+  /// Not saved: the same, one sentence per entry (for the message log).
+  std::vector<std::string> load_messages;
+  /// Not saved: loading recovered work that is not in the file (journal records, or a design or
+  /// settings from the journal's state): the document starts as modified.
+  bool recovered_unsaved = false;
 };
 
 /// A new document on the built-in case: default aircraft, DefaultDesign() as current and initial

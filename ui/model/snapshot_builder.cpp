@@ -281,6 +281,10 @@ Snapshot BuildSnapshot(const SnapshotSources& src) {
   s.prompt = src.prompt;
   s.confirm = src.confirm;
   s.help_visible = view.help;
+  s.log.visible = view.log;
+  s.log.lines = src.log;
+  s.log.scroll = view.log_scroll;
+  s.read_only = src.read_only;
   s.display = src.display;
   s.tick = src.tick;
   return s;

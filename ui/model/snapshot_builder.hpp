@@ -23,10 +23,14 @@ struct ViewState {
   int selected = 0;
   int focused_chart = 0;
   ChartLayout chart_layout = ChartLayout::kGrid;
+  /// The user chose chart_layout (v); otherwise it follows the terminal's size.
+  bool layout_chosen = false;
   CompactMain compact_main = CompactMain::kCharts;
   CompactSide compact_side = CompactSide::kConstraints;
   int maneuver = 0;  ///< time history: 0 roll, 1 pitch
   bool help = false;
+  bool log = false;     ///< the message log is open
+  int log_scroll = 0;   ///< wrapped lines scrolled back from its newest line
   std::optional<int> history_cursor;  ///< browsing: the history entry shown
 };
 
@@ -45,6 +49,8 @@ struct SnapshotSources {
   StatusView status;
   PromptView prompt;
   ConfirmView confirm;
+  std::vector<LogLine> log;  ///< the message log, oldest first
+  bool read_only = false;
   DisplayCaps display;
   int tick = 0;
 };

@@ -228,7 +228,7 @@ std::optional<std::string> Workbench::RestoreHistory(int index) {
                    fmt::format("restore history entry {} ({} k={})", index + 1, r.kind, r.k));
 }
 
-nlohmann::json Workbench::UiState(nlohmann::json view) const {
+nlohmann::json Workbench::UiState(nlohmann::json view, bool with_trail) const {
   if (!view.is_object()) view = nlohmann::json::object();
   view["format"] = "rotorhq-workbench-ui";
   view["version"] = 1;
@@ -238,6 +238,7 @@ nlohmann::json Workbench::UiState(nlohmann::json view) const {
       steps[VarLabel(i)] = step_exponent_[static_cast<std::size_t>(i)];
   }
   view["step_exponents"] = steps;
+  if (!with_trail) return view;
   nlohmann::json trail = nlohmann::json::array();
   for (const ChartMarks& m : marks_) {
     nlohmann::json entry = nlohmann::json::array();
@@ -261,8 +262,9 @@ void Workbench::ApplyUiState(const nlohmann::json& ui) {
       }
     }
   }
+  // The trail of the saved history; records recovered from the journal after it have none yet.
   if (auto it = ui.find("trail_si");
-      it != ui.end() && it->is_array() && it->size() == doc_.history.size()) {
+      it != ui.end() && it->is_array() && it->size() <= doc_.history.size()) {
     for (std::size_t k = 0; k < it->size(); ++k) {
       const auto& entry = (*it)[k];
       if (!entry.is_array() || entry.size() != 4) continue;

@@ -54,6 +54,9 @@ class Workbench {
   /// The document as saved now, with the ui state recorded in it (MarkSaved() clears `modified`).
   WorkbenchDocument DocumentForSave(const nlohmann::json& ui_state) const;
   void MarkSaved() { modified_ = false; }
+  /// The document differs from its file although nothing was edited here (work recovered from
+  /// the journal).
+  void MarkModified() { modified_ = true; }
 
   const Design& design() const { return doc_.design; }
   const OptimizerSettings& settings() const { return doc_.settings; }
@@ -95,7 +98,8 @@ class Workbench {
 
   /// The view state stored in the document's ui_state: the workbench's part (steps, trail) merged
   /// into `view` (the controller's part: selection, layout ...).
-  nlohmann::json UiState(nlohmann::json view) const;
+  /// `with_trail` false leaves out the chart trail (the journal's state lines do not need it).
+  nlohmann::json UiState(nlohmann::json view, bool with_trail = true) const;
 
  private:
   struct Edit {

@@ -79,14 +79,17 @@ Range AxisRange(const hq::ChartAxis& axis, const std::vector<double>& values) {
   return r;
 }
 
-std::string Readout(const ChartView& cv, int width, bool unicode) {
+// The read-out forms of a chart's point, most detailed first; every form keeps "g " and the
+// numbers whole.
+std::vector<std::string> ReadoutForms(const ChartView& cv, bool unicode) {
   const hq::Chart& c = cv.chart;
-  if (!cv.has_point) return cv.note.empty() ? "not evaluated yet" : cv.note;
+  if (!cv.has_point) return {Disp(cv.note.empty() ? "not evaluated yet" : cv.note, unicode)};
   const double x = cv.point.x * c.x.display_per_unit, y = cv.point.y * c.y.display_per_unit;
   const bool q = c.kind == hq::ChartKind::kQuickness;
   const std::string xs = q ? FormatFixed(x, 1) : FormatFixed(x, 2);
   const std::string ys = q ? FormatFixed(y, 2) : FormatFixed(y, 3);
   const std::string lvl = cv.level ? fmt::format("Level {}", cv.level) : "Level ?";
+  const std::string lshort = cv.level ? fmt::format("L{}", cv.level) : "L?";
   const std::string g = FormatFixed(cv.g, 3);
   const std::string xn = AxisSymbol(c.x.name), yn = AxisSymbol(c.y.name);
   std::vector<std::string> forms = {
@@ -94,13 +97,71 @@ std::string Readout(const ChartView& cv, int width, bool unicode) {
                   c.y.display_unit, lvl, g),
       fmt::format("{} {}, {} {}  {}  g {}", xs, c.x.display_unit, ys, c.y.display_unit, lvl, g),
       fmt::format("{}, {}  {}  g {}", xs, ys, lvl, g),
-      fmt::format("{},{} L{} g{}", xs, ys, cv.level, g),
+      fmt::format("{},{} {} g {}", xs, ys, lshort, g),
+      fmt::format("{} g {}", lshort, g),
   };
-  for (auto& f : forms) {
-    f = Disp(f, unicode);
-    if (TextWidth(f) <= width) return f;
+  for (auto& f : forms) f = Disp(f, unicode);
+  return forms;
+}
+
+// The first form from `min_form` on that fits `width` (the last one otherwise).
+std::size_t ReadoutForm(const ChartView& cv, int width, bool unicode, std::size_t min_form) {
+  const std::vector<std::string> forms = ReadoutForms(cv, unicode);
+  for (std::size_t i = std::min(min_form, forms.size() - 1); i < forms.size(); ++i)
+    if (TextWidth(forms[i]) <= width) return i;
+  return forms.size() - 1;
+}
+
+// The inner width of a chart panel's read-out line.
+int ReadoutWidth(int view_w, Frame frame) {
+  const int inner = view_w - (frame == Frame::kBox ? 2 : 0);
+  // Without side borders (compact grid) a column stays free, so neighbouring read-outs do not run
+  // together.
+  return frame == Frame::kRule ? inner - 1 : inner;
+}
+
+struct TitlePlan {
+  std::size_t form = 0;
+  std::vector<std::pair<std::string, Style>> tags;
+};
+
+// The title form (ChartTitles) and the tags that fit a chart panel `view_w` wide: a readable title
+// (its first two forms) with as many tags as fit, then the shortest title; the provisional mark
+// always stays. No form before `min_form`.
+TitlePlan PlanTitle(const Snapshot& s, const ChartView& cv, int view_w, Frame frame,
+                    std::size_t min_form) {
+  const bool uni = s.display.unicode;
+  const Theme& th = ThemeFor(s.display.color);
+  const hq::Chart& chart = cv.chart;
+  std::vector<std::pair<std::string, Style>> tags;
+  if (chart.provisional()) tags.push_back({"PROVISIONAL", th.provisional});
+  if (s.history.browsing) tags.push_back({"HISTORY", th.history});
+  if (s.status.out_of_date) tags.push_back({"out of date", th.out_of_date});
+  const std::vector<std::string> titles = ChartTitles(cv.short_title);
+  const std::size_t mandatory = chart.provisional() ? 1 : 0;
+  auto room_for = [&](const std::vector<std::pair<std::string, Style>>& t, std::size_t ntags) {
+    int tag_w = 0;
+    for (std::size_t i = 0; i < ntags; ++i) tag_w += TextWidth(t[i].first) + 3;
+    return view_w - (frame == Frame::kBox ? 2 : 1) - tag_w - 4;
+  };
+  TitlePlan plan;
+  const std::size_t first = std::min(min_form, titles.size() - 1);
+  for (std::size_t ntags = tags.size(); ntags + 1 > mandatory; --ntags) {
+    for (std::size_t k = first; k < std::min<std::size_t>(2, titles.size()); ++k) {
+      if (TextWidth(Disp(titles[k], uni)) <= room_for(tags, ntags)) {
+        plan.form = k;
+        plan.tags.assign(tags.begin(), tags.begin() + static_cast<std::ptrdiff_t>(ntags));
+        return plan;
+      }
+    }
+    if (ntags == 0) break;
   }
-  return forms.back();
+  plan.form = titles.size() - 1;
+  plan.tags.assign(tags.begin(), tags.begin() + static_cast<std::ptrdiff_t>(mandatory));
+  if (mandatory && TextWidth(Disp(titles.back(), uni)) > room_for(plan.tags, 1)) {
+    plan.tags[0].first = "PROV";  // a narrow grid cell
+  }
+  return plan;
 }
 
 struct Placed {
@@ -110,45 +171,16 @@ struct Placed {
 }  // namespace
 
 void DrawChartPanel(const Snapshot& s, const ChartView& cv, CellView view, Frame frame,
-                    bool focused) {
+                    bool focused, ChartPanelForms forms) {
   const bool uni = s.display.unicode;
   const Theme& th = ThemeFor(s.display.color);
   const Glyphs& gl = GlyphsFor(uni);
   const hq::Chart& chart = cv.chart;
-  // Tags by priority; the title takes the longest form that leaves room for them, and the least
-  // important tags go first when even the shortest title does not fit.
-  std::vector<std::pair<std::string, Style>> tags;
-  if (chart.provisional()) tags.push_back({"PROVISIONAL", th.provisional});
-  if (s.history.browsing) tags.push_back({"HISTORY", th.history});
-  if (s.status.out_of_date) tags.push_back({"out of date", th.out_of_date});
-  const std::vector<std::string> titles = ChartTitles(cv.short_title);
-  const std::size_t mandatory = chart.provisional() ? 1 : 0;  // the provisional mark always stays
-  std::string title = titles.back();
-  auto room_for = [&](std::size_t ntags) {
-    int tag_w = 0;
-    for (std::size_t i = 0; i < ntags; ++i) tag_w += TextWidth(tags[i].first) + 3;
-    return view.width() - (frame == Frame::kBox ? 2 : 1) - tag_w - 4;
-  };
-  bool placed = false;
-  // A readable title (its first two forms) with as many tags as fit, then the shortest title.
-  for (std::size_t ntags = tags.size(); !placed && ntags + 1 > mandatory; --ntags) {
-    for (std::size_t k = 0; k < std::min<std::size_t>(2, titles.size()) && !placed; ++k) {
-      if (TextWidth(Disp(titles[k], uni)) <= room_for(ntags)) {
-        title = titles[k];
-        tags.resize(ntags);
-        placed = true;
-      }
-    }
-    if (ntags == 0) break;
-  }
-  if (!placed) {
-    tags.resize(mandatory);
-    if (mandatory && TextWidth(Disp(title, uni)) > room_for(1))
-      tags[0].first = "PROV";  // a narrow grid cell
-  }
+  const TitlePlan plan = PlanTitle(s, cv, view.width(), frame, forms.title);
+  const std::string title = ChartTitles(cv.short_title)[plan.form];
   const Rect in = DrawFrame(view, frame, Disp(title, uni), th, gl, focused);
   int tag_edge = view.width() - (frame == Frame::kBox ? 2 : 1);
-  for (const auto& [tag, style] : tags) FrameTag(view, tag, style, tag_edge);
+  for (const auto& [tag, style] : plan.tags) FrameTag(view, tag, style, tag_edge);
   if (in.empty()) return;
   CellView v = view.Sub(in);
   const int W = v.width(), H = v.height();
@@ -163,10 +195,12 @@ void DrawChartPanel(const Snapshot& s, const ChartView& cv, CellView view, Frame
   const int plot_rows = H - plot_top - has_readout - has_xticks - has_xname;
   const Style readout_style =
       stale ? th.dim : (cv.has_point ? th.level[std::clamp(cv.level, 0, 3)] : th.dim);
-  // Without side borders (compact grid) a column stays free, so neighbouring read-outs do not run
-  // together.
-  const int readout_w = frame == Frame::kRule ? W - 1 : W;
-  if (has_readout) v.Text(0, H - 1, Readout(cv, readout_w, uni), readout_style, readout_w);
+  const int readout_w = ReadoutWidth(view.width(), frame);
+  if (has_readout) {
+    const std::vector<std::string> readouts = ReadoutForms(cv, uni);
+    const std::string& r = readouts[ReadoutForm(cv, readout_w, uni, forms.readout)];
+    v.Text(0, H - 1, FitWords(r, readout_w), readout_style, readout_w);
+  }
   if (plot_rows < 2 || W < 14) return;
 
   // Ranges in display units.
@@ -189,7 +223,7 @@ void DrawChartPanel(const Snapshot& s, const ChartView& cv, CellView view, Frame
   // Y ticks decide the gutter width.
   const std::vector<double> yt = NiceTicks(yr.lo, yr.hi, std::clamp(plot_rows / 2 + 1, 2, 6));
   const double ystep = yt.size() >= 2 ? yt[1] - yt[0] : 1.0;
-  const int ydec = ystep >= 1 ? 0 : ystep >= 0.1 ? 1 : ystep >= 0.01 ? 2 : 3;
+  const int ydec = TickDecimals(ystep);
   int gutter = 1;
   for (double t : yt) gutter = std::max(gutter, TextWidth(FormatFixed(t, ydec)) + 1);
   const int plot_cols = W - gutter;
@@ -198,14 +232,31 @@ void DrawChartPanel(const Snapshot& s, const ChartView& cv, CellView view, Frame
 
   PlotMapping m{xr.lo, xr.hi, yr.lo, yr.hi, plot_cols * 2, plot_rows * 4};
 
-  // Level regions, sampled at cell centres.
+  // Level regions, sampled at cell centres. Outside the domain of every boundary (left of the
+  // caps and beyond the last points of a quickness chart, above the largest τ_p of a bandwidth
+  // chart) the chart says nothing: code 4, drawn as "off chart" behind a dotted limit instead of
+  // as a level.
+  const bool quick = chart.kind == hq::ChartKind::kQuickness;
+  auto far_end = [&](const hq::Boundary& b) {
+    return b.points.empty() ? 0.0 : (quick ? b.points.back().x : b.points.back().y);
+  };
+  auto near_end = [&](const hq::Boundary& b) {
+    return b.points.empty() || !quick ? -1e300 : b.points.front().x;
+  };
+  double domain_end = far_end(chart.level1), domain_start = near_end(chart.level1);
+  if (chart.level2) {
+    domain_end = std::max(domain_end, far_end(*chart.level2));
+    domain_start = std::min(domain_start, near_end(*chart.level2));
+  }
+  constexpr int kOffChart = 4;
   std::vector<int> lv(static_cast<std::size_t>(plot_cols * plot_rows), 0);
   for (int r = 0; r < plot_rows; ++r)
     for (int c = 0; c < plot_cols; ++c) {
       const hq::ChartPoint p{m.CellX(c) / kx, m.CellY(r) / ky};
-      const int L = hq::Level(chart, p).level;
+      const bool beyond = (quick ? p.x : p.y) > domain_end || (quick && p.x < domain_start);
+      const int L = beyond ? kOffChart : hq::Level(chart, p).level;
       lv[static_cast<std::size_t>(r * plot_cols + c)] = L;
-      const Color bg = th.region_bg[std::clamp(L, 0, 3)];
+      const Color bg = beyond ? Color::kDefault : th.region_bg[std::clamp(L, 0, 3)];
       v.Set(plot.x + c, plot.y + r, U' ', Style{Color::kDefault, bg, kNone});
     }
 
@@ -224,6 +275,18 @@ void DrawChartPanel(const Snapshot& s, const ChartView& cv, CellView view, Frame
   };
   if (chart.level2) draw_boundary(*chart.level2, th.boundary2, 1);
   draw_boundary(chart.level1, th.boundary1, 2);
+  // The domain limit, dotted.
+  if (quick && domain_start * kx > xr.lo) {
+    canvas.Line(m.Px(domain_start * kx), m.Py(yr.lo), m.Px(domain_start * kx), m.Py(yr.hi),
+                th.axis_color, 1, 2);
+  }
+  if (quick && domain_end * kx < xr.hi) {
+    canvas.Line(m.Px(domain_end * kx), m.Py(yr.lo), m.Px(domain_end * kx), m.Py(yr.hi),
+                th.axis_color, 1, 2);
+  } else if (!quick && domain_end * ky < yr.hi) {
+    canvas.Line(m.Px(xr.lo), m.Py(domain_end * ky), m.Px(xr.hi), m.Py(domain_end * ky),
+                th.axis_color, 1, 2);
+  }
 
   auto clampx = [&](double px) { return std::clamp(px, 0.0, m.dot_w - 1.0); };
   auto clampy = [&](double py) { return std::clamp(py, 0.0, m.dot_h - 1.0); };
@@ -265,8 +328,9 @@ void DrawChartPanel(const Snapshot& s, const ChartView& cv, CellView view, Frame
 
   // Region labels where the whole label fits inside its region on empty cells, as central as
   // possible.
-  for (int L = 1; L <= 3; ++L) {
-    const std::string long_label = fmt::format("Level {}", L), short_label = fmt::format("L{}", L);
+  for (int L = 1; L <= kOffChart; ++L) {
+    const std::string long_label = L == kOffChart ? "off chart" : fmt::format("Level {}", L);
+    const std::string short_label = L == kOffChart ? "off" : fmt::format("L{}", L);
     for (const std::string* label : {&long_label, &short_label}) {
       const int len = TextWidth(*label);
       int best_score = -1;
@@ -299,8 +363,9 @@ void DrawChartPanel(const Snapshot& s, const ChartView& cv, CellView view, Frame
         for (int k = 0; k < len; ++k) {
           const Cell* under = v.Get(plot.x + best.col + k, plot.y + best.row);
           const Color bg = under ? under->style.bg : Color::kDefault;
+          const Style ls = L == kOffChart ? th.dim : th.level[L];
           v.Set(plot.x + best.col + k, plot.y + best.row,
-                static_cast<char32_t>((*label)[static_cast<std::size_t>(k)]), th.level[L].OnBg(bg));
+                static_cast<char32_t>((*label)[static_cast<std::size_t>(k)]), ls.OnBg(bg));
         }
         break;
       }
@@ -322,7 +387,7 @@ void DrawChartPanel(const Snapshot& s, const ChartView& cv, CellView view, Frame
     for (int c = 0; c < plot_cols; ++c) v.Set(gutter + c, ty, gl.h, axis);
     const std::vector<double> xt = NiceTicks(xr.lo, xr.hi, std::clamp(plot_cols / 9 + 1, 2, 9));
     const double xstep = xt.size() >= 2 ? xt[1] - xt[0] : 1.0;
-    const int xdec = xstep >= 1 ? 0 : xstep >= 0.1 ? 1 : 2;
+    const int xdec = TickDecimals(xstep);
     int last_end = -1;
     for (double t : xt) {
       const int col = static_cast<int>(std::lround(m.Px(t))) / 2;
@@ -337,14 +402,32 @@ void DrawChartPanel(const Snapshot& s, const ChartView& cv, CellView view, Frame
       last_end = lx + lw;
     }
   }
-  const std::string xname =
-      Disp(fmt::format("{} [{}]", AxisSymbol(chart.x.name), chart.x.display_unit), uni);
-  const std::string yname =
-      Disp(fmt::format("{} [{}]", AxisSymbol(chart.y.name), chart.y.display_unit), uni);
-  if (has_xname) v.TextCentered(gutter, plot_cols, plot.y + plot_rows + 1, xname, th.axis_name);
+  // Axis names whole: with their units where they fit, never run together (y left, x right on
+  // one row when there is no row for the x name).
+  const std::string xsym = Disp(AxisSymbol(chart.x.name), uni);
+  const std::string ysym = Disp(AxisSymbol(chart.y.name), uni);
+  const std::string xname = Disp(fmt::format("{} [{}]", xsym, chart.x.display_unit), uni);
+  const std::string yname = Disp(fmt::format("{} [{}]", ysym, chart.y.display_unit), uni);
+  if (has_xname && TextWidth(xname) <= plot_cols) {
+    v.TextCentered(gutter, plot_cols, plot.y + plot_rows + 1, xname, th.axis_name);
+  } else if (has_xname && TextWidth(xsym) <= plot_cols) {
+    v.TextCentered(gutter, plot_cols, plot.y + plot_rows + 1, xsym, th.axis_name);
+  }
   if (has_yname) {
-    v.Text(0, 0, yname, th.axis_name, W);
-    if (!has_xname) v.TextRight(W, 0, xname, th.axis_name);  // y name left, x name right
+    std::string y_label, x_label;
+    for (const auto& [yl, xl] : {std::pair{yname, xname}, std::pair{yname, xsym},
+                                 std::pair{ysym, xsym}, std::pair{yname, std::string()},
+                                 std::pair{ysym, std::string()}}) {
+      if (has_xname && !xl.empty()) continue;  // the x name has its own row
+      const int need = TextWidth(yl) + (xl.empty() ? 0 : 2 + TextWidth(xl));
+      if (need <= W) {
+        y_label = yl;
+        x_label = xl;
+        break;
+      }
+    }
+    if (!y_label.empty()) v.Text(0, 0, y_label, th.axis_name, W);
+    if (!x_label.empty()) v.TextRight(W, 0, x_label, th.axis_name);
   }
 
   // The foot and the point on top of everything.
@@ -367,17 +450,40 @@ void DrawChartPanel(const Snapshot& s, const ChartView& cv, CellView view, Frame
   }
 }
 
+bool ChartGridFits(Size area, Frame frame) {
+  const int cell_w = area.w / 2, cell_h = area.h / 2;
+  const int inner_w = cell_w - (frame == Frame::kBox ? 2 : 1);
+  const int inner_h = cell_h - (frame == Frame::kBox ? 2 : 1);
+  // Rows: the y axis name, six of plot, the tick row and the read-out; columns for the shortest
+  // read-out ("19.7,2.93 L1 g -0.238") and a plot beside the tick labels.
+  return inner_h >= 9 && inner_w >= 22;
+}
+
 void DrawChartArea(const Snapshot& s, CellView view, Frame frame) {
   if (s.charts.empty()) return;
   const int focused = std::clamp(s.focused_chart, 0, static_cast<int>(s.charts.size()) - 1);
-  if (s.chart_layout == ChartLayout::kSingle || s.charts.size() == 1) {
+  if (s.chart_layout == ChartLayout::kSingle || s.charts.size() == 1 ||
+      !ChartGridFits({view.width(), view.height()}, frame)) {
     DrawChartPanel(s, s.charts[static_cast<std::size_t>(focused)], view, frame, true);
     return;
   }
   const Rect all = view.local();
+  // The four charts read alike: the same title form and read-out form (the most abbreviated one
+  // any of them needs).
+  ChartPanelForms forms;
   for (int i = 0; i < static_cast<int>(s.charts.size()) && i < 4; ++i) {
     const Rect cell = GridCell(all, 2, 2, i % 2, i / 2);
-    DrawChartPanel(s, s.charts[static_cast<std::size_t>(i)], view.Sub(cell), frame, i == focused);
+    const ChartView& cv = s.charts[static_cast<std::size_t>(i)];
+    forms.title = std::max(forms.title, PlanTitle(s, cv, cell.w, frame, 0).form);
+    if (cv.has_point) {
+      forms.readout = std::max(
+          forms.readout, ReadoutForm(cv, ReadoutWidth(cell.w, frame), s.display.unicode, 0));
+    }
+  }
+  for (int i = 0; i < static_cast<int>(s.charts.size()) && i < 4; ++i) {
+    const Rect cell = GridCell(all, 2, 2, i % 2, i / 2);
+    DrawChartPanel(s, s.charts[static_cast<std::size_t>(i)], view.Sub(cell), frame, i == focused,
+                   forms);
   }
 }
 

@@ -26,12 +26,41 @@ void DrawConstraintsPanel(const Snapshot& s, CellView view, Frame frame) {
 
   const int n = static_cast<int>(s.constraints.size());
   const bool wide = W >= 56;
-  int w_name = 0;
+  // Column plan: the widest form whose columns all fit whole (a value is never cut): long names and
+  // the value column, then short names, then no value column.
+  auto name_width = [&](bool long_names) {
+    int w = 10;
+    for (const auto& c : s.constraints)
+      w = std::max(w, TextWidth(Disp(long_names ? c.name : c.short_name, uni)));
+    return w;
+  };
+  int value_width = 5;
   for (const auto& c : s.constraints)
-    w_name = std::max(w_name, TextWidth(wide ? c.name : c.short_name));
-  w_name = std::max(w_name, 10);
-  const int w_margin = wide ? 8 : 7, w_level = wide ? 5 : 2, w_grad = wide ? 12 : 4;
-  const int w_value = wide ? 19 : 0;
+    value_width = std::max(value_width, TextWidth(Disp(c.value_text, uni)));
+  bool long_names = wide;
+  int w_value = wide ? value_width : 0;
+  int w_name = name_width(long_names);
+  const int w_margin = wide ? 8 : 7, w_level = wide ? 5 : 2;
+  const int w_grad_min = 4;  // "grad", "full", "tf21"
+  auto needed = [&] {
+    return 2 + w_name + 1 + (w_value ? w_value + 1 : 0) + w_margin + 1 + w_level + 1 + w_grad_min;
+  };
+  if (wide && needed() > W) {
+    long_names = false;
+    w_name = name_width(false);
+  }
+  if (wide && needed() > W) w_value = 0;
+  int grad_width = w_grad_min;
+  for (const auto& c : s.constraints) grad_width = std::max(grad_width, TextWidth(c.gradient));
+  const int w_grad =
+      std::max(w_grad_min, std::min(wide ? std::max(12, grad_width) : grad_width,
+                                    W - (needed() - w_grad_min)));
+  // "full-central" where only "full-c" fits.
+  auto grad_label = [&](const std::string& g) {
+    const auto dash = g.find('-');
+    if (TextWidth(g) <= w_grad || dash == std::string::npos) return g;
+    return g.substr(0, dash + 2);
+  };
   const int fixed =
       2 + w_name + 1 + (w_value ? w_value + 1 : 0) + w_margin + 1 + w_level + 1 + w_grad;
   const bool show_detail = wide && W - fixed >= 16;
@@ -83,14 +112,14 @@ void DrawConstraintsPanel(const Snapshot& s, CellView view, Frame frame) {
       v.Text(x, y, right ? PadLeft(t, w) : PadRight(t, w), sty);
       x += w + 1;
     };
-    cell(Disp(wide ? c.name : c.short_name, uni), w_name, false, text);
+    cell(Disp(long_names ? c.name : c.short_name, uni), w_name, false, text);
     if (w_value) cell(Disp(c.value_text, uni), w_value, true, th.dim);
     const bool known = c.state != ConstraintState::kUnknown;
     cell(known ? FormatFixed(-c.g, 3) : "", w_margin, true, s.status.out_of_date ? th.dim : st);
     cell(c.level ? fmt::format("L{}", *c.level) : "", w_level, false,
          c.level ? th.level[std::clamp(*c.level, 0, 3)] : th.dim);
-    cell(c.gradient, w_grad, false, th.dim);
-    if (show_detail) cell(Disp(c.detail, uni), W - x, false, th.dim);
+    cell(grad_label(c.gradient), w_grad, false, th.dim);
+    if (show_detail) cell(FitWords(Disp(c.detail, uni), W - x), W - x, false, th.dim);
     ++y;
   }
   if (hidden > 0 && y < H - summary_rows) {

@@ -112,10 +112,10 @@ void DrawDesignPanel(const Snapshot& s, CellView view, Frame frame) {
     cell(var, w_var, false, th.normal);
     cell(FormatValue(r.value), w_val, true, th.title);
     cell(Disp(r.unit, uni), w_unit, false, th.dim);
-    cell(FormatShort(r.lower), w_bound, true, th.dim);
+    cell(FormatShortFit(r.lower, w_bound), w_bound, true, th.dim);
     Gauge(v, x, y, w_gauge, r, gl, th, row);
     x += w_gauge + 1;
-    cell(FormatShort(r.upper), w_bound, false, th.dim);
+    cell(FormatShortFit(r.upper, w_bound), w_bound, false, th.dim);
     const std::string ch = Change(r);
     cell(ch.empty() ? "0" : ch, w_change, true, ch.empty() ? th.dim : th.active);
     if (show_step)
@@ -129,8 +129,10 @@ void DrawDesignPanel(const Snapshot& s, CellView view, Frame frame) {
     }
     cell(f, w_freq, false, th.label);
     if (show_desc) {
-      cell(Disp(fmt::format("{}{}", r.frozen ? "[frozen] " : "", r.description), uni),
-           std::max(0, W - x), false, th.dim);
+      // Whole words only: the description ends at the last one that fits.
+      const int w = std::max(0, W - x);
+      cell(FitWords(Disp(fmt::format("{}{}", r.frozen ? "[frozen] " : "", r.description), uni), w),
+           w, false, th.dim);
     }
   }
 }

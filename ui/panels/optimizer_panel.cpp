@@ -49,25 +49,48 @@ void DrawOptimizerPanel(const Snapshot& s, CellView view, Frame frame) {
     v.Text(lw, y, Disp(value, uni), st, W - lw);
     ++y;
   };
-  line("algorithm", fmt::format("{}  (a cycles)", o.algorithm), th.normal);
+  const int room = W - lw;
+  // Each line in the longest of its forms that fits whole.
+  auto best = [&](std::initializer_list<std::string> forms) {
+    std::string last;
+    for (const std::string& f : forms) {
+      last = Disp(f, uni);
+      if (TextWidth(last) <= room) return last;
+    }
+    return FitWords(last, room);
+  };
+  line("algorithm", best({fmt::format("{}  (a cycles)", o.algorithm), o.algorithm}), th.normal);
   const std::string grad =
       o.roll_gradient == o.pitch_gradient
           ? o.roll_gradient
           : fmt::format("roll {}, pitch {}", o.roll_gradient, o.pitch_gradient);
   line("gradient",
-       fmt::format("{}  (g cycles){}", grad,
-                   o.gradient_description.empty() || W < 60
-                       ? std::string()
-                       : fmt::format(": {}", o.gradient_description)),
+       best({o.gradient_description.empty()
+                 ? fmt::format("{}  (g cycles)", grad)
+                 : fmt::format("{}  (g cycles): {}", grad, o.gradient_description),
+             fmt::format("{}  (g cycles)", grad), grad}),
        th.normal);
+  // The session's iteration count goes on across runs; each run makes up to max_iterations.
+  const std::string per_run =
+      o.in_run ? fmt::format("{} of {} in this run", o.run_iteration, o.max_iterations)
+               : fmt::format("up to {} per run", o.max_iterations);
   line("iteration",
-       fmt::format("{} of {}   evaluations {}   gradients {}", o.iteration, o.max_iterations,
-                   o.function_evaluations, o.gradient_evaluations),
+       best({fmt::format("{}   ({})", o.iteration, per_run),
+             o.in_run ? fmt::format("{}  (run: {}/{})", o.iteration, o.run_iteration,
+                                    o.max_iterations)
+                      : fmt::format("{}  (max {}/run)", o.iteration, o.max_iterations),
+             std::to_string(o.iteration)}),
+       th.normal);
+  line("counts",
+       best({fmt::format("{} evaluations   {} gradients", o.function_evaluations,
+                         o.gradient_evaluations),
+             fmt::format("{} evals  {} grads", o.function_evaluations, o.gradient_evaluations),
+             fmt::format("{} ev  {} gr", o.function_evaluations, o.gradient_evaluations)}),
        th.normal);
   if (y < H) {
     v.Text(0, y, PadRight("objective", lw), th.label);
     if (o.objective_history.empty()) {
-      v.Text(lw, y, "no iterations yet", th.dim, W - lw);
+      v.Text(lw, y, best({"no iterations yet", "none yet"}), th.dim, room);
     } else {
       const std::string last = fmt::format(" {}", FormatValue(o.objective_history.back()));
       const int sw = std::max(0, W - lw - TextWidth(last));
@@ -76,29 +99,30 @@ void DrawOptimizerPanel(const Snapshot& s, CellView view, Frame frame) {
     }
     ++y;
   }
+  const bool keys_row = true;
   if (y < H) {
     v.Text(0, y, PadRight("status", lw), th.label);
-    // The status may be long: wrap it over the remaining rows.
-    const std::u32string text = DecodeUtf8(Disp(o.status, uni));
-    const int cw = std::max(1, W - lw);
-    std::size_t pos = 0;
-    while (pos < text.size() && y < H) {
-      std::size_t end = std::min(text.size(), pos + static_cast<std::size_t>(cw));
-      if (end < text.size()) {
-        const std::size_t sp = text.rfind(U' ', end);
-        if (sp != std::u32string::npos && sp > pos) end = sp;
-      }
-      std::string chunk;
-      for (std::size_t i = pos; i < end; ++i) AppendUtf8(chunk, text[i]);
-      v.Text(lw, y, chunk, o.available ? th.normal : th.warning, cw);
-      pos = end;
-      while (pos < text.size() && text[pos] == U' ') ++pos;
+    // The status may be long: wrapped over the rows left (one stays for the keys).
+    std::vector<std::string> lines = WrapWords(Disp(o.status, uni), std::max(1, room));
+    const int rows = std::max(1, H - y - (keys_row ? 1 : 0));
+    if (static_cast<int>(lines.size()) > rows) {
+      lines.resize(static_cast<std::size_t>(rows));
+      std::string& tail = lines.back();
+      const std::string ended = FitWords(tail + " …", room, "… (l log)");
+      tail = ended.empty() ? FitWords(tail, room) : ended;
+    }
+    for (const std::string& l : lines) {
+      if (y >= H) break;
+      v.Text(lw, y, l, o.available ? th.normal : th.warning, room);
       ++y;
     }
   }
   if (y < H) {
     v.Text(0, y, PadRight("keys", lw), th.label);
-    v.Text(lw, y, "n one iteration  r run/pause  x stop", th.dim, W - lw);
+    v.Text(lw, y,
+           best({"n one iteration  r run/pause  x stop", "n step  r run/pause  x stop",
+                 "n step  r run  x stop", "n r x"}),
+           th.dim, room);
   }
 }
 

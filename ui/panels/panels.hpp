@@ -16,9 +16,19 @@ void DrawHeader(const Snapshot& s, CellView view);
 void DrawDesignPanel(const Snapshot& s, CellView view, Frame frame);
 /// One ADS-33 chart: Level 1/2/3 regions, boundaries, current point, trail, perpendicular to the
 /// Level 1 boundary, axes with units, provisional mark, and a numeric read-out of the point.
+/// How abbreviated a chart's title and read-out must at least be (indices into their forms, most
+/// detailed first): the grid draws its four charts alike.
+struct ChartPanelForms {
+  std::size_t title = 0;
+  std::size_t readout = 0;
+};
 void DrawChartPanel(const Snapshot& s, const ChartView& chart, CellView view, Frame frame,
-                    bool focused);
-/// The focused chart large, or the four charts as a 2x2 grid, per s.chart_layout.
+                    bool focused, ChartPanelForms forms = {});
+/// Whether four charts fit a chart area of `area` as a 2x2 grid: each with a plot of at least six
+/// rows, its axis names and its whole read-out.
+bool ChartGridFits(Size area, Frame frame);
+/// The focused chart large, or the four charts as a 2x2 grid, per s.chart_layout (the grid only
+/// where ChartGridFits).
 void DrawChartArea(const Snapshot& s, CellView view, Frame frame);
 /// Constraints: state symbol, name, physical value, margin (-g), level, gradient method; objective,
 /// feasibility and phase below.
@@ -29,6 +39,11 @@ void DrawOptimizerPanel(const Snapshot& s, CellView view, Frame frame);
 void DrawTimeHistoryPanel(const Snapshot& s, CellView view, Frame frame);
 /// The bottom line: prompt, question, or activity / out-of-date mark / last message.
 void DrawStatusLine(const Snapshot& s, CellView view);
+/// The message log: every message with its time, whole (wrapped), newest at the bottom,
+/// scrolled back by s.log.scroll lines.
+void DrawLogOverlay(const Snapshot& s, CellView view);
+/// A question too long for the status line, whole, in a box above it.
+void DrawConfirmOverlay(const Snapshot& s, CellView view);
 /// The help overlay (every key), centred over `view`.
 void DrawHelpOverlay(const Snapshot& s, CellView view);
 

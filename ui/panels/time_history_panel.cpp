@@ -44,23 +44,54 @@ void DrawTimeHistoryPanel(const Snapshot& s, CellView view, Frame frame) {
     return;
   }
 
-  // Legend: the two curve styles, then the input.
+  // Legend: the two curve styles, then the input; each piece whole or not at all.
   {
     int x = 0;
-    x += v.Text(x, 0, uni ? "━ " : "- ", {th.series_primary[0], Color::kDefault, kBold}, W - x);
-    x += v.Text(x, 0, t.primary_label, th.normal, W - x);
-    if (!t.overlay_label.empty()) {
-      x += v.Text(x, 0, "  ", th.normal, W - x);
-      x += v.Text(x, 0, uni ? "┄ " : ". ", {th.series_overlay, Color::kDefault, kBold}, W - x);
-      x += v.Text(x, 0, t.overlay_label, th.normal, W - x);
+    const std::string primary = Disp(t.primary_label, uni);
+    const std::string overlay = Disp(t.overlay_label, uni);
+    const std::string input = Disp(t.input, uni);
+    if (2 + TextWidth(primary) <= W) {
+      x += v.Text(x, 0, uni ? "━ " : "- ", {th.series_primary[0], Color::kDefault, kBold});
+      x += v.Text(x, 0, primary, th.normal);
     }
-    if (!t.input.empty()) v.Text(x, 0, fmt::format("   {}", t.input), th.dim, W - x);
+    if (!overlay.empty()) {
+      std::string o = overlay;
+      if (x + 4 + TextWidth(o) > W) o = FitWords(overlay, W - x - 4);
+      if (!o.empty()) {
+        x += v.Text(x, 0, "  ", th.normal);
+        x += v.Text(x, 0, uni ? "┄ " : ". ", {th.series_overlay, Color::kDefault, kBold});
+        x += v.Text(x, 0, o, th.normal);
+      }
+    }
+    if (!input.empty() && x + 3 + TextWidth(input) <= W)
+      v.Text(x, 0, "   " + input, th.dim);
   }
   const int nch = static_cast<int>(t.channels.size());
   const int axis_rows = 1;
   const int avail = H - 1 - axis_rows;
   if (avail < nch) return;
-  const int gutter = 9;
+  // The gutter holds each channel's name beside the top of its range, its unit, and the bottom
+  // of its range, whole.
+  int gutter = 9;
+  auto range_of = [](const TimeChannel& ch) {
+    double lo = 0, hi = 0;
+    for (const Series* sr : {&ch.primary, ch.overlay ? &*ch.overlay : nullptr}) {
+      if (!sr) continue;
+      for (double val : sr->y)
+        if (std::isfinite(val)) {
+          lo = std::min(lo, val);
+          hi = std::max(hi, val);
+        }
+    }
+    return std::pair{lo, hi};
+  };
+  for (const auto& ch : t.channels) {
+    const auto [lo, hi] = range_of(ch);
+    const int top = TextWidth(FormatShort(hi + 0.08 * (hi - lo), 2));
+    gutter = std::max(gutter, TextWidth(Disp(ch.name, uni)) + 1 + top + 1);
+    gutter = std::max(gutter, TextWidth(Disp(ch.unit, uni)) + 2);
+    gutter = std::max(gutter, TextWidth(FormatShort(lo - 0.08 * (hi - lo), 2)) + 2);
+  }
   const int plot_cols = W - gutter;
   if (plot_cols < 8) return;
 
@@ -108,11 +139,12 @@ void DrawTimeHistoryPanel(const Snapshot& s, CellView view, Frame frame) {
       // bottom of the range at the bottom right.
       const std::string top = FormatShort(hi, 2);
       v.TextRight(gutter - 1, y, top, th.tick);
-      v.Text(0, y, Disp(ch.name, uni), name_style, std::max(0, gutter - 2 - TextWidth(top)));
+      v.Text(0, y, Disp(ch.name, uni), name_style);
       v.TextRight(gutter - 1, y + rows - 1, FormatShort(lo, 2), th.tick);
       if (rows >= 3) v.Text(0, y + 1, Disp(ch.unit, uni), th.dim, gutter - 1);
     } else {
-      v.Text(0, y, Disp(ch.name + " " + ch.unit, uni), name_style, gutter - 1);
+      const std::string both = Disp(ch.name + " " + ch.unit, uni);
+      v.Text(0, y, TextWidth(both) < gutter ? both : Disp(ch.name, uni), name_style);
     }
     y += rows;
   }
@@ -122,9 +154,11 @@ void DrawTimeHistoryPanel(const Snapshot& s, CellView view, Frame frame) {
     for (int c = 0; c < plot_cols; ++c) v.Set(gutter + c, y, gl.h, axis);
     PlotMapping m{t0, t1, 0, 1, plot_cols * 2, 4};
     int last_end = -1;
-    for (double tt : NiceTicks(t0, t1, std::clamp(plot_cols / 8, 2, 11))) {
+    const std::vector<double> ticks = NiceTicks(t0, t1, std::clamp(plot_cols / 8, 2, 11));
+    const int dec = TickDecimals(ticks.size() >= 2 ? ticks[1] - ticks[0] : 1.0);
+    for (double tt : ticks) {
       const int col = static_cast<int>(std::lround(m.Px(tt))) / 2;
-      const std::string label = FormatShort(tt, 2);
+      const std::string label = FormatFixed(tt, dec);
       int lx = std::clamp(gutter + col - TextWidth(label) / 2, gutter, W - TextWidth(label));
       if (lx <= last_end) continue;
       v.Text(lx, y, label, th.tick);

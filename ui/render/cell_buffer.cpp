@@ -343,16 +343,49 @@ void CellBuffer::Fill(Rect r, char32_t ch, Style style) {
     for (int x = r.x; x < r.right(); ++x) Set(x, y, ch, style);
 }
 
-int CellBuffer::Text(int x, int y, std::string_view text, Style style, int max_width) {
-  if (y < 0 || y >= height_) return 0;
+namespace {
+thread_local TextCutRecorder* g_recorder = nullptr;
+
+// Writes the code points of `text` from column x of a row `width` wide (clipped on both sides and
+// at max_width) through `set`; reports a cut of anything but blanks. Returns the columns used.
+template <class SetFn>
+int WriteRow(int x, int width, const std::u32string& text, int max_width, SetFn set) {
   int n = 0;
-  for (char32_t ch : DecodeUtf8(unicode_ ? std::string(text) : Ascii(text))) {
-    if (max_width >= 0 && n >= max_width) break;
-    if (x + n >= width_) break;
-    Set(x + n, y, ch, style);
+  std::size_t first_shown = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if ((max_width >= 0 && n >= max_width) || x + n >= width) {
+      TextCutRecorder::Report(text, first_shown, i);
+      return n;
+    }
+    if (x + n < 0) first_shown = i + 1;
+    set(x + n, text[i]);
     ++n;
   }
+  if (first_shown > 0) TextCutRecorder::Report(text, first_shown, text.size());
   return n;
+}
+}  // namespace
+
+TextCutRecorder::TextCutRecorder() : outer_(g_recorder) { g_recorder = this; }
+TextCutRecorder::~TextCutRecorder() { g_recorder = outer_; }
+
+void TextCutRecorder::Report(std::u32string_view text, std::size_t shown_from,
+                             std::size_t shown_to) {
+  if (!g_recorder) return;
+  bool lost = false;
+  for (std::size_t i = 0; i < text.size() && !lost; ++i)
+    if ((i < shown_from || i >= shown_to) && text[i] != U' ') lost = true;
+  if (!lost) return;
+  TextCut cut;
+  for (char32_t c : text) AppendUtf8(cut.text, c);
+  for (std::size_t i = shown_from; i < shown_to && i < text.size(); ++i) AppendUtf8(cut.shown, text[i]);
+  g_recorder->cuts_.push_back(std::move(cut));
+}
+
+int CellBuffer::Text(int x, int y, std::string_view text, Style style, int max_width) {
+  if (y < 0 || y >= height_) return 0;
+  return WriteRow(x, width_, DecodeUtf8(unicode_ ? std::string(text) : Ascii(text)), max_width,
+                  [&](int col, char32_t ch) { Set(col, y, ch, style); });
 }
 
 void CellBuffer::Blit(const CellBuffer& src, int x, int y) {
@@ -427,14 +460,8 @@ void CellView::Fill(Rect r, char32_t ch, Style style) {
 
 int CellView::Text(int x, int y, std::string_view text, Style style, int max_width) {
   if (y < 0 || y >= rect_.h) return 0;
-  int n = 0;
-  for (char32_t ch : DecodeUtf8(unicode() ? std::string(text) : Ascii(text))) {
-    if (max_width >= 0 && n >= max_width) break;
-    if (x + n >= rect_.w) break;
-    Set(x + n, y, ch, style);
-    ++n;
-  }
-  return n;
+  return WriteRow(x, rect_.w, DecodeUtf8(unicode() ? std::string(text) : Ascii(text)), max_width,
+                  [&](int col, char32_t ch) { Set(col, y, ch, style); });
 }
 
 int CellView::TextRight(int x_end, int y, std::string_view text, Style style) {

@@ -83,6 +83,31 @@ char AsciiFallback(char32_t ch);
 /// ".", "²" -> "^2", "…" -> "...", and so on; other characters by AsciiFallback. Identity on ASCII.
 std::string Ascii(std::string_view text);
 
+/// Text cut short where it was drawn: `text` in full, `shown` the part that fitted.
+struct TextCut {
+  std::string text;
+  std::string shown;
+};
+
+/// While one is alive, every text cut short on this thread (by a width limit or the edge of its
+/// view, in CellBuffer::Text, CellView::Text / TextRight / TextCentered, or by PadRight) is recorded,
+/// unless only blanks were cut. The snapshot tests use it to check that no word or number is cut
+/// at the supported terminal sizes. Recorders nest (the innermost records).
+class TextCutRecorder {
+ public:
+  TextCutRecorder();
+  ~TextCutRecorder();
+  TextCutRecorder(const TextCutRecorder&) = delete;
+  TextCutRecorder& operator=(const TextCutRecorder&) = delete;
+  const std::vector<TextCut>& cuts() const { return cuts_; }
+  /// Called by the drawing code; records on the innermost live recorder of this thread, if any.
+  static void Report(std::u32string_view text, std::size_t shown_from, std::size_t shown_to);
+
+ private:
+  std::vector<TextCut> cuts_;
+  TextCutRecorder* outer_ = nullptr;
+};
+
 /// A width x height grid of cells.
 class CellBuffer {
  public:

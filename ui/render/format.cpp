@@ -49,6 +49,16 @@ std::string FormatShort(double v, int sig) {
   return s;
 }
 
+std::string FormatShortFit(double v, int width, int sig) {
+  std::string s = FormatShort(v, sig);
+  for (int k = sig - 1; k >= 1 && TextWidth(s) > width; --k) s = FormatShort(v, k);
+  if (TextWidth(s) > width) {
+    const std::string e = TidyExponent(fmt::format("{:.0e}", v));
+    if (TextWidth(e) < TextWidth(s)) s = e;
+  }
+  return s;
+}
+
 std::string FormatSigned(double v, int sig) {
   std::string s = FormatValue(v, sig);
   if (v > 0 || (v == 0 && !std::signbit(v))) s.insert(s.begin(), '+');
@@ -67,11 +77,77 @@ std::string PadRight(const std::string& s, int w) {
   if (tw == w) return s;
   if (tw < w) return s + std::string(static_cast<std::size_t>(w - tw), ' ');
   std::string out;
-  for (char32_t c : DecodeUtf8(s)) {
-    if (TextWidth(out) >= w) break;
-    AppendUtf8(out, c);
-  }
+  const std::u32string text = DecodeUtf8(s);
+  std::size_t i = 0;
+  for (; i < text.size() && static_cast<int>(i) < w; ++i) AppendUtf8(out, text[i]);
+  TextCutRecorder::Report(text, 0, i);
   return out;
+}
+
+std::string FitWords(const std::string& text, int w, const std::string& ellipsis) {
+  if (TextWidth(text) <= w) return text;
+  const std::u32string t = DecodeUtf8(text);
+  // Measured as the wider of its two spellings: "…" is "..." on an ASCII terminal.
+  const int room = w - std::max(TextWidth(ellipsis), TextWidth(Ascii(ellipsis)));
+  std::size_t best = 0;  // end of the longest prefix of whole words that fits
+  for (std::size_t i = 1; i < t.size() && static_cast<int>(i) <= room; ++i) {
+    if (t[i] == U' ' && t[i - 1] != U' ') best = i;
+  }
+  if (best == 0) return "";
+  std::string out;
+  std::size_t end = best;
+  // No dangling punctuation before the ellipsis ("saved;…").
+  while (end > 0 && (t[end - 1] == U',' || t[end - 1] == U';' || t[end - 1] == U':')) --end;
+  for (std::size_t i = 0; i < end; ++i) AppendUtf8(out, t[i]);
+  return out + ellipsis;
+}
+
+std::vector<std::string> WrapWords(const std::string& text, int w) {
+  std::vector<std::string> lines;
+  if (w <= 0) return lines;
+  const std::u32string t = DecodeUtf8(text);
+  std::u32string line;
+  std::size_t i = 0;
+  auto flush = [&] {
+    while (!line.empty() && line.back() == U' ') line.pop_back();
+    std::string out;
+    for (char32_t c : line) AppendUtf8(out, c);
+    lines.push_back(out);
+    line.clear();
+  };
+  while (i < t.size()) {
+    std::size_t j = i;
+    while (j < t.size() && t[j] != U' ') ++j;
+    std::u32string word = t.substr(i, j - i);
+    while (j < t.size() && t[j] == U' ') ++j;
+    i = j;
+    const std::size_t used = line.size();
+    const std::size_t need = used == 0 ? word.size() : used + 1 + word.size();
+    if (need <= static_cast<std::size_t>(w)) {
+      if (used) line += U' ';
+      line += word;
+      continue;
+    }
+    if (used) flush();
+    while (word.size() > static_cast<std::size_t>(w)) {
+      line = word.substr(0, static_cast<std::size_t>(w));
+      flush();
+      word.erase(0, static_cast<std::size_t>(w));
+    }
+    line = word;
+  }
+  if (!line.empty() || lines.empty()) flush();
+  return lines;
+}
+
+int TickDecimals(double step) {
+  step = std::abs(step);
+  if (!(step > 0) || !std::isfinite(step)) return 0;
+  for (int d = 0; d < 4; ++d) {
+    const double scaled = step * std::pow(10.0, d);
+    if (std::abs(scaled - std::round(scaled)) < 1e-6 * std::max(1.0, scaled)) return d;
+  }
+  return 4;
 }
 
 std::string PadLeft(const std::string& s, int w) {

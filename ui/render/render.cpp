@@ -57,6 +57,14 @@ Layout ComputeLayout(const Snapshot& s, int w, int h) {
   return L;
 }
 
+bool ChartGridFitsScreen(const Snapshot& s, int width, int height) {
+  Snapshot charts_shown = s;
+  charts_shown.compact_main = CompactMain::kCharts;
+  const Layout L = ComputeLayout(charts_shown, width, height);
+  if (L.too_small || L.charts.empty()) return false;
+  return ChartGridFits({L.charts.w, L.charts.h}, L.frame);
+}
+
 CellBuffer Render(const Snapshot& s, int width, int height) {
   CellBuffer frame(width, height, s.display.unicode);
   const Layout L = ComputeLayout(s, width, height);
@@ -84,6 +92,12 @@ CellBuffer Render(const Snapshot& s, int width, int height) {
     }
   }
   DrawStatusLine(s, CellView(frame, L.status));
+  const CellView above_status(frame, {0, 0, width, std::max(0, height - 1)});
+  if (s.log.visible) DrawLogOverlay(s, above_status);
+  if (s.confirm.active &&
+      TextWidth(Disp(fmt::format(" {}  {}", s.confirm.question, s.confirm.choices),
+                     s.display.unicode)) > width)
+    DrawConfirmOverlay(s, above_status);
   if (s.help_visible) DrawHelpOverlay(s, CellView(frame, frame.bounds()));
   return frame;
 }

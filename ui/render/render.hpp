@@ -30,6 +30,11 @@ struct Layout {
 /// The layout for a w x h terminal and the compact-pane choices of the snapshot.
 Layout ComputeLayout(const Snapshot& s, int width, int height);
 
+/// Whether the 2×2 chart grid fits a w x h terminal (each chart keeps a plot of readable size and
+/// its whole read-out); where it does not, the focused chart is drawn alone whatever the snapshot's
+/// chart_layout asks.
+bool ChartGridFitsScreen(const Snapshot& s, int width, int height);
+
 /// The whole frame.
 CellBuffer Render(const Snapshot& s, int width, int height);
 

@@ -81,7 +81,9 @@ struct OptimizerView {
   std::string roll_gradient;  ///< gradient method of the roll quickness constraint, "tf3"
   std::string pitch_gradient;
   std::string gradient_description;  ///< e.g. "three poles and one zero, Eq. (5)"
-  int iteration = 0;
+  int iteration = 0;      ///< the session's iteration count (k of the last iteration)
+  int run_iteration = 0;  ///< iterations of the current run (each run may make max_iterations)
+  bool in_run = false;    ///< a run is prepared (run_iteration counts its iterations)
   int max_iterations = 0;
   int function_evaluations = 0;
   int gradient_evaluations = 0;
@@ -147,6 +149,7 @@ struct PromptView {
   std::string text;   ///< typed so far
   std::string hint;   ///< "2.5e4 .. 1.2e5, Enter accepts, Esc cancels"
   std::string error;  ///< why the last input was rejected (shown instead of the hint)
+  std::string error_short;  ///< the same in a few words, for a narrow status line
 };
 
 /// A yes/no question (quit with unsaved changes).
@@ -154,6 +157,20 @@ struct ConfirmView {
   bool active = false;
   std::string question;
   std::string choices;  ///< "y quit without saving · s save and quit · n stay"
+};
+
+/// One message of the message log.
+struct LogLine {
+  std::string time;  ///< "14:03:11"
+  Severity severity = Severity::kInfo;
+  std::string text;  ///< the whole message
+};
+
+/// The message log overlay (every status-line message, whole, with its time).
+struct LogView {
+  bool visible = false;
+  std::vector<LogLine> lines;  ///< oldest first
+  int scroll = 0;              ///< wrapped lines scrolled back from the newest
 };
 
 /// Capabilities of the terminal the frame is for.
@@ -165,11 +182,13 @@ struct DisplayCaps {
 struct Snapshot {
   std::string session_name;  ///< file name shown in the header ("new session" when none)
   bool modified = false;     ///< unsaved changes
+  bool read_only = false;    ///< another program holds the session: it cannot be saved here
   std::vector<DesignRow> design;
   int selected = 0;  ///< selected design row
   std::vector<ChartView>
       charts;  ///< roll quickness, pitch quickness, roll bandwidth, pitch bandwidth
   int focused_chart = 0;
+  /// The layout the user chose; the renderer shows the grid only where it fits (GridFits).
   ChartLayout chart_layout = ChartLayout::kGrid;
   std::vector<ConstraintRow> constraints;
   SummaryView summary;
@@ -180,6 +199,7 @@ struct Snapshot {
   PromptView prompt;
   ConfirmView confirm;
   bool help_visible = false;
+  LogView log;
   CompactMain compact_main = CompactMain::kCharts;
   CompactSide compact_side = CompactSide::kConstraints;
   DisplayCaps display;

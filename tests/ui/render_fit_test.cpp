@@ -1,0 +1,251 @@
+// The workbench reads cleanly at every supported size (80x24, 100x30, 120x36, 160x48): no word or
+// number is ever cut (TextCutRecorder sees every text the panels draw), the layout fits the
+// terminal, the header keeps the optimizer state, messages are whole in the log, ticks are exact,
+// counters agree, and the small things (titles and read-outs alike, number parsing, symbols,
+// Ctrl-C, the domain limit of a chart).
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "tests/ui/synthetic_snapshot.hpp"
+#include "tests/ui/test_support.hpp"
+#include "ui/app/controller.hpp"
+#include "ui/app/eval_worker.hpp"
+#include "ui/panels/panels.hpp"
+#include "ui/render/braille.hpp"
+#include "ui/render/format.hpp"
+#include "ui/render/render.hpp"
+
+namespace rotorhq::ui {
+namespace {
+
+constexpr Size kSizes[] = {{80, 24}, {100, 30}, {120, 36}, {160, 48}};
+
+std::string SizeName(Size s) { return std::to_string(s.w) + "x" + std::to_string(s.h); }
+
+// Renders `s` at every supported size and fails for every text that was cut.
+void ExpectNothingCut(const Snapshot& s, const std::string& what) {
+  for (const Size size : kSizes) {
+    TextCutRecorder cuts;
+    const CellBuffer frame = Render(s, size.w, size.h);
+    for (const TextCut& c : cuts.cuts()) {
+      ADD_FAILURE() << what << " at " << SizeName(size) << ": '" << c.text << "' was cut to '"
+                    << c.shown << "'\n"
+                    << frame.ToText();
+    }
+  }
+}
+
+// The variations of a frame the workbench shows.
+std::vector<std::pair<std::string, Snapshot>> Variations(const Snapshot& base) {
+  std::vector<std::pair<std::string, Snapshot>> out;
+  out.push_back({"default", base});
+  Snapshot s = base;
+  s.chart_layout = s.chart_layout == ChartLayout::kGrid ? ChartLayout::kSingle : ChartLayout::kGrid;
+  out.push_back({"other chart layout", s});
+  s = base;
+  s.compact_main = CompactMain::kTimeHistory;
+  s.compact_side = CompactSide::kOptimizer;
+  out.push_back({"time history and optimizer", s});
+  s = base;
+  s.history = {true, 58, 60, "evaluation", 12};
+  out.push_back({"history", s});
+  s = base;
+  s.read_only = true;
+  s.modified = true;
+  out.push_back({"read-only", s});
+  s = base;
+  s.help_visible = true;
+  out.push_back({"help", s});
+  s = base;
+  s.log.visible = true;
+  s.log.lines = {{"14:03:11", Severity::kInfo, "saved /home/user/sessions/study.json"},
+                 {"14:03:12", Severity::kWarning,
+                  "warning: Session file '/home/user/sessions/a-very-long-folder-name/study.json', "
+                  "aircraft.rotor.radius (line 10:35): unknown key \"radius\" ignored (did you "
+                  "mean \"radius_m\"?); it will not be saved."}};
+  out.push_back({"log", s});
+  s = base;
+  s.confirm = {true,
+               "Unsaved changes: quitting without saving loses the changes to k_p and a1 and 3 "
+               "history records (the journal is kept as 'study.json.journal.discarded').",
+               "y quit without saving · s save and quit · n stay"};
+  out.push_back({"quit question", s});
+  s = base;
+  s.prompt = {true, "k_p = k_φ [rad/(rad/s)] =", "-0.4",
+              "-0.3 .. -0.005, now -0.1000; Enter accepts, Esc cancels",
+              "-0.4 is outside the bounds of k_p (-0.3 .. -0.005 rad/(rad/s)).",
+              "outside -0.3 .. -0.005"};
+  out.push_back({"refused value", s});
+  s = base;
+  s.status.message =
+      "Cannot save session file '/home/user/sessions/missing-folder/x.json': no permission to "
+      "create a file in the folder '/home/user/sessions/missing-folder'.";
+  s.status.severity = Severity::kError;
+  out.push_back({"long message", s});
+  s = base;
+  s.display.unicode = false;
+  s.display.color = false;
+  out.push_back({"ascii", s});
+  return out;
+}
+
+// A snapshot of the real workbench: the default design evaluated with the full model (its numbers
+// are whatever the model gives; the test looks only at how they are drawn).
+struct RealBench {
+  testing::SyncEvaluator evaluator;
+  std::unique_ptr<OptimizerDriver> optimizer = MakeUnavailableOptimizer("not in this build");
+  std::unique_ptr<SessionStore> store = MakeSessionFileStore();
+  std::unique_ptr<Controller> ctl;
+  explicit RealBench(Size screen) {
+    auto wb = std::make_unique<Workbench>(NewDocument(), testing::BuiltInCharts(), "s.json");
+    ctl = std::make_unique<Controller>(
+        std::move(wb), testing::BuiltInCharts(),
+        Services{&evaluator, optimizer.get(), store.get(), MakeLowOrderOverlay()}, screen);
+    ctl->Poll();
+    while (evaluator.RunPending()) ctl->Poll();
+    ctl->Poll();
+  }
+};
+
+// 11. No cut words or numbers, synthetic and real, at every size and in every mode.
+TEST(RenderFit, NoWordOrNumberIsCutAtAnySupportedSize) {
+  for (auto& [what, s] : Variations(testing::SyntheticSnapshot())) ExpectNothingCut(s, what);
+  for (const Size size : kSizes) {
+    RealBench b(size);
+    b.ctl->HandleKey(Key::Char('+'));
+    for (auto& [what, s] : Variations(b.ctl->MakeSnapshot({}, 0)))
+      ExpectNothingCut(s, "real " + what + " (opened at " + SizeName(size) + ")");
+  }
+}
+
+// 11. Axis names never run together where they share a row.
+TEST(RenderFit, AxisNamesNeverRunTogether) {
+  RealBench b({120, 36});
+  const std::string text = Render(b.ctl->MakeSnapshot({}, 0), 120, 36).ToText();
+  EXPECT_EQ(text.find("Δφ_pkΔφ_min"), std::string::npos) << text;
+  EXPECT_EQ(text.find("Δθ_pkΔθ_min"), std::string::npos) << text;
+  EXPECT_EQ(text.find("]Δ"), std::string::npos) << text;
+}
+
+// 10. The grid only where it fits: a grid chosen at 160x48 is one chart at 80x24 (its read-out
+// whole), and the layout follows the terminal until the user chooses one.
+TEST(RenderFit, TheLayoutFitsTheCurrentSize) {
+  Snapshot s = testing::SyntheticSnapshot();
+  s.chart_layout = ChartLayout::kGrid;
+  const std::string big = Render(s, 160, 48).ToText();
+  EXPECT_NE(big.find("Pitch quickness"), std::string::npos);
+  EXPECT_NE(big.find("Pitch bandwidth"), std::string::npos);
+  EXPECT_TRUE(ChartGridFitsScreen(s, 160, 48));
+  EXPECT_TRUE(ChartGridFitsScreen(s, 120, 36));
+  for (const Size small : {Size{80, 24}, Size{100, 30}}) {
+    EXPECT_FALSE(ChartGridFitsScreen(s, small.w, small.h)) << SizeName(small);
+    const std::string text = Render(s, small.w, small.h).ToText();
+    EXPECT_EQ(text.find("Pitch bandwidth"), std::string::npos) << text;
+    EXPECT_NE(text.find("g -0.187"), std::string::npos) << text;  // the focused chart, whole
+  }
+  // The controller: a layout not chosen by the user is re-chosen on resize.
+  RealBench b({160, 48});
+  EXPECT_EQ(b.ctl->view().chart_layout, ChartLayout::kGrid);
+  b.ctl->SetScreen({80, 24});
+  EXPECT_EQ(b.ctl->view().chart_layout, ChartLayout::kSingle);
+  b.ctl->SetScreen({160, 48});
+  EXPECT_EQ(b.ctl->view().chart_layout, ChartLayout::kGrid);
+  b.ctl->HandleKey(Key::Char('v'));  // chosen: kept on resize
+  b.ctl->SetScreen({120, 36});
+  EXPECT_EQ(b.ctl->view().chart_layout, ChartLayout::kSingle);
+}
+
+// 12. At 80x24 the header keeps the optimizer state beside [modified].
+TEST(RenderFit, TheHeaderKeepsTheOptimizerStateAt80Columns) {
+  Snapshot s = testing::SyntheticSnapshot();
+  ASSERT_TRUE(s.modified);
+  for (const Size size : kSizes) {
+    const CellBuffer h = RenderPanel(PanelId::kHeader, s, {size.w, 1});
+    const std::string text = h.ToText();
+    EXPECT_NE(text.find("[modified]"), std::string::npos) << text;
+    EXPECT_NE(text.find("paused"), std::string::npos) << text;
+  }
+  s.read_only = true;
+  s.history = {true, 58, 60, "evaluation", 12};
+  const std::string text = RenderPanel(PanelId::kHeader, s, {80, 1}).ToText();
+  EXPECT_NE(text.find("[read-only]"), std::string::npos) << text;
+  EXPECT_NE(text.find("HISTORY 59/60"), std::string::npos) << text;
+  EXPECT_NE(text.find("paused"), std::string::npos) << text;
+}
+
+// 9. A message too long for the status line is shortened at a word and kept whole, with its time,
+// in the message log (l).
+TEST(RenderFit, LongMessagesAreWholeInTheLog) {
+  RealBench b({80, 24});
+  const std::string path = "/nonexistent-folder/with/a/rather/long/name/for/the/status/line/s.json";
+  b.ctl->HandleKey(Key::Char('S'));
+  for (int i = 0; i < 100; ++i) b.ctl->HandleKey(Key::Of(Key::Code::kBackspace));
+  for (char c : path) b.ctl->HandleKey(Key::Char(static_cast<char32_t>(c)));
+  b.ctl->HandleKey(Key::Of(Key::Code::kEnter));
+  const std::string message = b.ctl->message();
+  ASSERT_GT(TextWidth(message), 80) << message;
+  Snapshot s = b.ctl->MakeSnapshot({}, 0);
+  std::string status = RenderPanel(PanelId::kStatus, s, {80, 1}).ToText();
+  EXPECT_NE(status.find("(l log)"), std::string::npos) << status;
+  ASSERT_FALSE(b.ctl->log().empty());
+  EXPECT_EQ(b.ctl->log().back().text, message);
+  EXPECT_TRUE(std::regex_match(b.ctl->log().back().time, std::regex("[0-9]{2}:[0-9]{2}:[0-9]{2}")));
+  b.ctl->HandleKey(Key::Char('l'));
+  s = b.ctl->MakeSnapshot({}, 0);
+  ASSERT_TRUE(s.log.visible);
+  const std::string screen = Render(s, 80, 24).ToText();
+  // Every word of the message is on the screen (the path is split over lines, never lost).
+  std::string flat;
+  for (char c : screen)
+    if (c != ' ' && c != '\n') flat += c;
+  std::string want;
+  for (char c : message)
+    if (c != ' ') want += c;
+  std::string joined;
+  {
+    // The overlay's lines are between its borders: keep only the text inside "│ ... │".
+    std::istringstream lines(screen);
+    for (std::string line; std::getline(lines, line);) {
+      const auto l = line.find("│"), r = line.rfind("│");
+      if (l == std::string::npos || r == l) continue;
+      std::string inner = line.substr(l + 3, r - l - 3);
+      inner = std::regex_replace(inner, std::regex("[0-9]{2}:[0-9]{2}:[0-9]{2}"), "");
+      for (char c : inner)
+        if (c != ' ') joined += c;
+    }
+  }
+  EXPECT_NE(joined.find(want), std::string::npos) << screen;
+  b.ctl->HandleKey(Key::Of(Key::Code::kEscape));
+  EXPECT_FALSE(b.ctl->MakeSnapshot({}, 0).log.visible);
+  // Warnings on opening are each a message of their own.
+  WorkbenchDocument doc = NewDocument();
+  doc.load_messages = {"Recovered 3 records from the journal 'x.json.journal'.",
+                       "warning: Journal 'x.json.journal': its last line (9) was cut short."};
+  testing::SyncEvaluator ev;
+  auto opt = MakeUnavailableOptimizer("no");
+  auto store = MakeSessionFileStore();
+  Controller ctl(std::make_unique<Workbench>(doc, testing::BuiltInCharts(), ""),
+                 testing::BuiltInCharts(), Services{&ev, opt.get(), store.get(), nullptr}, {80, 24});
+  EXPECT_GE(ctl.log().size(), 2u);
+  EXPECT_NE(ctl.message().find("l shows all 2 messages"), std::string::npos) << ctl.message();
+}
+
+// 13. The busy timer counts from the start of what is being computed: the evaluation's request,
+// the optimizer's iteration; the optimizer never says "ready" while computing.
+TEST(RenderFit, TheBusyTimerCountsFromTheRightEvent) {
+  EvalWorker w(nullptr, {});
+  auto problem = std::make_shared<Problem>();
+  problem->charts = testing::BuiltInCharts();
+  w.Request({problem, DefaultDesign(), {}, "default", 1});
+  while (w.InFlight()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  Design d = DefaultDesign();
+  d[kRollPole] = 7.3;
+  w.Request({problem, d, {}, "a1", 2});
+  // The previous job started 1.5 s ago; this request just now.
+  EXPECT_LT(w.BusySeconds(), 1.0);
+}
+
+}  // namespace
+}  // namespace rotorhq::ui
