@@ -28,3 +28,7 @@ foreach(script ${_e2e})
   add_test(NAME e2e.${_n} COMMAND bash "${script}" "$<TARGET_FILE:rotorhq>" "${PROJECT_SOURCE_DIR}")
   set_tests_properties(e2e.${_n} PROPERTIES TIMEOUT 300)
 endforeach()
+# The workbench-safety script waits for several optimizer iterations of the full model.
+if(TEST e2e.tui_safety)
+  set_tests_properties(e2e.tui_safety PROPERTIES TIMEOUT 600)
+endif()

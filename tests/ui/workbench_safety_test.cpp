@@ -221,7 +221,8 @@ TEST(WorkbenchSafety, TheNextIterationStartsFromTheDesignOnScreen) {
   b.Keys("n");
   ASSERT_EQ(b.optimizer.prepared_from.size(), 2u);
   EXPECT_DOUBLE_EQ(b.optimizer.prepared_from[1][kGainRoll], -0.2);
-  EXPECT_NE(b.Message().find("starts from the design on screen"), std::string::npos)
+  EXPECT_NE(b.Message().find("from the design on screen (it was changed while paused)"),
+            std::string::npos)
       << b.Message();
   // Undo while paused: the same.
   b.Keys("u");
@@ -336,7 +337,8 @@ TEST(WorkbenchSafety, AfterTheRunEndedNAndRStartANewRun) {
   EXPECT_NE(b.Message().find("made no progress"), std::string::npos) << b.Message();
   b.Keys("n");
   EXPECT_EQ(b.optimizer.prepared_from.size(), 2u);
-  EXPECT_NE(b.Message().find("a new run starts from the design on screen"), std::string::npos)
+  EXPECT_NE(b.Message().find("in a new run from the design on screen (the last run converged)"),
+            std::string::npos)
       << b.Message();
   b.optimizer.state_now = OptimizerState::kStopped;  // x, then r
   b.Keys("r");

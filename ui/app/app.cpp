@@ -128,6 +128,8 @@ int RunWorkbench(const std::string& session_path, WorkbenchServices services) {
   } catch (const std::exception& e) {
     throw std::invalid_argument(e.what());
   }
+  // Told with what opening found (the log has them all; the status line shows the first).
+  if (!lock.notice.empty()) doc.load_messages.push_back(lock.notice);
   auto wb = std::make_unique<Workbench>(std::move(doc), charts, session_path);
 
   WakePipe wake;
@@ -145,7 +147,6 @@ int RunWorkbench(const std::string& session_path, WorkbenchServices services) {
     } else if (!lock.locked) {
       ctl.AskReadOnly(lock.holder);
     }
-    if (!lock.notice.empty()) ctl.Notify(Severity::kWarning, lock.notice);
 
     using Clock = std::chrono::steady_clock;
     int tick = 0;

@@ -653,28 +653,25 @@ void Controller::OptimizerCommand(char32_t key) {
   if (!opt.prepared()) {
     why = "";
   } else if (HasEnded(s)) {
-    why = fmt::format("the previous run {}; a new run starts from the design on screen",
-                      ToString(s));
+    why = fmt::format("in a new run from the design on screen (the last run {})", ToString(s));
   } else {
     const std::string settings_now =
         sessions::StateToJson({wb_->design(), wb_->settings(), {}})["optimizer"].dump();
     if (!(wb_->design() == optimizer_design_)) {
-      why = "the design was changed while paused: the next iteration starts from the design on "
-            "screen";
+      why = "from the design on screen (it was changed while paused)";
     } else if (settings_now != optimizer_settings_) {
-      why = "the settings were changed while paused: the run restarts with them from the design "
-            "on screen";
+      why = "with the new settings, from the design on screen (changed while paused)";
     }
   }
   const bool restart = !opt.prepared() || !why.empty();
   if (restart) PrepareOptimizer("");
   if (key == U'n') {
     opt.Step();
-    Info(why.empty() ? std::string("optimizer: one iteration") : "optimizer: one iteration; " + why);
+    Info(why.empty() ? std::string("optimizer: one iteration") : "optimizer: one iteration " + why);
   } else {
     opt.Run();
     Info(why.empty() ? std::string("optimizer: running (r pauses, x stops)")
-                     : "optimizer: running (r pauses, x stops); " + why);
+                     : "optimizer: running " + why + "; r pauses, x stops");
   }
 }
 
@@ -896,7 +893,7 @@ void Controller::HandleKey(const Key& key) {
       return;
     case U's':
       if (read_only_ && !wb_->path().empty()) {
-        Warn(fmt::format("read-only: '{}' is in use by {}; S saves a copy under another name.",
+        Warn(fmt::format("read-only: S saves a copy under another name ('{}' is in use by {}).",
                          wb_->path(), lock_holder_));
       } else if (wb_->path().empty()) {
         prompt_ = Prompt{PromptKind::kSaveAs, 0, "", "", ""};
@@ -954,7 +951,7 @@ void Controller::HandleConfirmKey(const Key& key) {
     case ConfirmKind::kLocked:
       if (key.Is(U'r') || key.Is(U'R')) {
         confirm_.reset();
-        Warn(fmt::format("read-only: '{}' is in use by {}; nothing is saved to it (S saves a copy)",
+        Warn(fmt::format("read-only: nothing is saved to '{}' (S saves a copy); it is in use by {}",
                          wb_->path(), lock_holder_));
       } else if (cancel) {
         confirm_.reset();

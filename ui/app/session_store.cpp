@@ -89,7 +89,12 @@ class SessionFileStore final : public SessionStore {
                                                              : "another program";
       return st;
     }
-    if (attempt.stale) st.notice = sessions::StaleLockMessage(path, *attempt.stale);
+    if (attempt.stale) {
+      // Short, for the status line (the file is the one on screen).
+      st.notice = fmt::format("took over the lock of pid {}{}, which is no longer running",
+                              attempt.stale->pid,
+                              attempt.stale->host.empty() ? "" : " on " + attempt.stale->host);
+    }
     locks_.emplace(path, std::move(attempt.lock));
     st.locked = true;
     return st;

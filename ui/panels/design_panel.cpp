@@ -75,7 +75,8 @@ void DrawDesignPanel(const Snapshot& s, CellView view, Frame frame) {
   const int more_gauge = std::clamp(rest - 16, 0, 8);
   w_gauge += more_gauge;
   rest -= more_gauge;
-  const bool show_desc = rest >= 14;
+  // Descriptions are long: shown where most of them fit (cut at a word where one does not).
+  const bool show_desc = rest >= 30;
 
   int y = 0;
   const bool has_header = v.height() >= static_cast<int>(s.design.size()) + 1;

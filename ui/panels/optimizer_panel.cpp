@@ -71,16 +71,22 @@ void DrawOptimizerPanel(const Snapshot& s, CellView view, Frame frame) {
              fmt::format("{}  (g cycles)", grad), grad}),
        th.normal);
   // The session's iteration count goes on across runs; each run makes up to max_iterations.
-  const std::string per_run =
-      o.in_run ? fmt::format("{} of {} in this run", o.run_iteration, o.max_iterations)
-               : fmt::format("up to {} per run", o.max_iterations);
-  line("iteration",
-       best({fmt::format("{}   ({})", o.iteration, per_run),
-             o.in_run ? fmt::format("{}  (run: {}/{})", o.iteration, o.run_iteration,
-                                    o.max_iterations)
-                      : fmt::format("{}  (max {}/run)", o.iteration, o.max_iterations),
-             std::to_string(o.iteration)}),
-       th.normal);
+  if (o.in_run) {
+    line("iteration",
+         best({fmt::format("{} of {} in this run, {} in all", o.run_iteration, o.max_iterations,
+                           o.iteration),
+               fmt::format("{} of {} this run, {} all", o.run_iteration, o.max_iterations,
+                           o.iteration),
+               fmt::format("{}/{} run, {} all", o.run_iteration, o.max_iterations, o.iteration),
+               std::to_string(o.iteration)}),
+         th.normal);
+  } else {
+    line("iteration",
+         best({fmt::format("{} in all (up to {} per run)", o.iteration, o.max_iterations),
+               fmt::format("{} (max {}/run)", o.iteration, o.max_iterations),
+               std::to_string(o.iteration)}),
+         th.normal);
+  }
   line("counts",
        best({fmt::format("{} evaluations   {} gradients", o.function_evaluations,
                          o.gradient_evaluations),
