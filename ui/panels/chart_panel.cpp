@@ -98,6 +98,7 @@ std::vector<std::string> ReadoutForms(const ChartView& cv, bool unicode) {
       fmt::format("{} {}, {} {}  {}  g {}", xs, c.x.display_unit, ys, c.y.display_unit, lvl, g),
       fmt::format("{}, {}  {}  g {}", xs, ys, lvl, g),
       fmt::format("{},{} {} g {}", xs, ys, lshort, g),
+      fmt::format("{},{} g {}", xs, ys, g),  // the level is the region the point is in
       fmt::format("{} g {}", lshort, g),
   };
   for (auto& f : forms) f = Disp(f, unicode);
