@@ -71,7 +71,8 @@ JournalState ParseStateLine(const JsonDocument& doc) {
              "the history length must be a non-negative integer");
   }
   if (n.get<std::uint64_t>() > static_cast<std::uint64_t>(INT_MAX)) {
-    doc.Fail(nlohmann::json::json_pointer("/history_length"), "the history length is absurdly large");
+    doc.Fail(nlohmann::json::json_pointer("/history_length"),
+             "the history length is absurdly large");
   }
   JournalState st;
   st.history_length = static_cast<std::size_t>(n.get<std::uint64_t>());
@@ -352,8 +353,9 @@ void Journal::AppendState(std::size_t history_length, const SessionState& state)
   const std::string text = line.dump() + "\n";
   const ExclusiveLock lock(fd_);
   if (!WriteAll(fd_, text) || ::fdatasync(fd_) != 0) {
-    throw FileError(fmt::format("Cannot write journal '{}': {}; the state on screen is only in memory.",
-                                path_, std::strerror(errno)));
+    throw FileError(
+        fmt::format("Cannot write journal '{}': {}; the state on screen is only in memory.", path_,
+                    std::strerror(errno)));
   }
 }
 

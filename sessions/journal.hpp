@@ -20,9 +20,10 @@
 /// record with seq >= the history's length; records with smaller seq are already saved and are
 /// skipped. The last state line, if any, is then applied (ApplyJournalState): the state on screen
 /// when the writer stopped, unless accepted records were journaled after it (then the design of the
-/// last of those, as without state lines). A last line cut short by a crash (no newline, not a whole record) is ignored with a
-/// warning, as is any other unreadable line (named by its line number; at most 20 warnings and a
-/// count); a last line that lacks only its newline still holds a whole record and is kept.
+/// last of those, as without state lines). A last line cut short by a crash (no newline, not a
+/// whole record) is ignored with a warning, as is any other unreadable line (named by its line
+/// number; at most 20 warnings and a count); a last line that lacks only its newline still holds a
+/// whole record and is kept.
 ///
 /// Use (the optimizer command, the workbench's worker):
 ///   sessions::Journal journal(session_path);             // creates FILE.journal if needed
@@ -85,19 +86,20 @@ std::size_t ReplayJournal(Session& session, const JournalContents& journal,
 
 /// What ApplyJournalState changed.
 struct AppliedState {
-  bool applied = false;   ///< a state line was applied (design, settings and view)
+  bool applied = false;  ///< a state line was applied (design, settings and view)
   bool design_changed = false;
   /// The state line decides the design (no accepted records were journaled after it), whether or
   /// not it differs from the file's.
   bool decides_design = false;
-  int line = 0;           ///< the journal line it came from
-  std::string problem;    ///< why the last state line was not applied, if it was not
+  int line = 0;         ///< the journal line it came from
+  std::string problem;  ///< why the last state line was not applied, if it was not
 };
 
 /// Applies the last state line of `journal` to `session` (after ReplayJournal): its design (if
 /// within the session's bounds; otherwise the design stays and `problem` says why), optimizer
-/// settings and view (merged key by key into the session's view). A state line followed by accepted, evaluated records is overtaken by them:
-/// only its settings and view are applied (the caller adopts the records' design).
+/// settings and view (merged key by key into the session's view). A state line followed by
+/// accepted, evaluated records is overtaken by them: only its settings and view are applied (the
+/// caller adopts the records' design).
 AppliedState ApplyJournalState(Session& session, const JournalContents& journal);
 
 /// Empties the journal at `journal_path` if every record in it has seq < `saved_records` (they are

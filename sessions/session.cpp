@@ -1182,8 +1182,7 @@ nlohmann::ordered_json StateToJson(const SessionState& state) {
   try {
     (void)ReadState(r, Pointer());
   } catch (const SessionError& e) {
-    ThrowUnserializable(e.json_path == "(root)" ? "the state" : "state " + e.json_path,
-                        e.problem);
+    ThrowUnserializable(e.json_path == "(root)" ? "the state" : "state " + e.json_path, e.problem);
   }
   return j;
 }

@@ -64,14 +64,13 @@ LoadedSession LoadSession(const std::string& path, const LoadOptions& options) {
     out.warnings.push_back(fmt::format("Journal '{}': {}.", journal_path, state.problem));
   }
   // A state line that only repeats what the file holds recovers nothing.
-  out.state_recovered = state.applied && !(StateToJson(StateOf(out.session)) ==
-                                           StateToJson(StateOf(before_state)));
+  out.state_recovered =
+      state.applied && !(StateToJson(StateOf(out.session)) == StateToJson(StateOf(before_state)));
   if (!out.state_recovered) out.session = before_state;
   out.unsaved_work_recovered =
-      out.state_recovered &&
-      (!(out.session.design == before_state.design) ||
-       StateToJson({out.session.design, out.session.optimizer, {}}) !=
-           StateToJson({out.session.design, before_state.optimizer, {}}));
+      out.state_recovered && (!(out.session.design == before_state.design) ||
+                              StateToJson({out.session.design, out.session.optimizer, {}}) !=
+                                  StateToJson({out.session.design, before_state.optimizer, {}}));
   std::string design_note;
   if (out.replayed_records > 0 && !state.decides_design) {
     design_note = AdoptLastRecoveredDesign(out.session, out.replayed_records);

@@ -41,8 +41,8 @@ struct LoadOptions {
 /// were recovered, the current design becomes that of the last recovered record that was a
 /// successfully evaluated accepted iteration or user evaluation (the design in use when the
 /// process died), if it lies within the bounds; the notice says so. The journal's last state
-/// line (the workbench's design, settings and view) is then applied (ApplyJournalState). Throws FileError with one
-/// sentence for every bad input; never writes.
+/// line (the workbench's design, settings and view) is then applied (ApplyJournalState). Throws
+/// FileError with one sentence for every bad input; never writes.
 LoadedSession LoadSession(const std::string& path, const LoadOptions& options = {});
 
 /// How SaveSession treats an existing file.

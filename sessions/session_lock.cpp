@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -11,6 +10,7 @@
 #include <climits>
 #include <cstring>
 #include <ctime>
+#include <nlohmann/json.hpp>
 
 #include "sessions/json_document.hpp"
 #include "sessions/safe_file.hpp"
@@ -139,7 +139,8 @@ LockAttempt SessionLock::TryAcquire(const std::string& session_path, std::string
     }
     // The file may have been removed (released) between our open and our flock: then the lock is
     // on a file no one else will look at. Start again on the file the path names now.
-    struct stat by_fd {}, by_path {};
+    struct stat by_fd {
+    }, by_path{};
     if (::fstat(fd, &by_fd) != 0 || ::stat(path.c_str(), &by_path) != 0 ||
         by_fd.st_ino != by_path.st_ino || by_fd.st_dev != by_path.st_dev) {
       ::close(fd);
@@ -160,8 +161,8 @@ LockAttempt SessionLock::TryAcquire(const std::string& session_path, std::string
                                             {"program", me.program}}
                                  .dump() +
                              "\n";
-    if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, line.data(), line.size(), 0) !=
-                                       static_cast<ssize_t>(line.size())) {
+    if (::ftruncate(fd, 0) != 0 ||
+        ::pwrite(fd, line.data(), line.size(), 0) != static_cast<ssize_t>(line.size())) {
       const int err = errno;
       ::close(fd);
       throw FileError(CannotLock(session_path, err));
@@ -187,9 +188,8 @@ std::optional<LockHolder> ReadLockHolder(const std::string& session_path) {
 std::string LockedMessage(const std::string& session_path,
                           const std::optional<LockHolder>& holder) {
   const std::string who = holder && holder->pid != 0 ? holder->Describe() : "another program";
-  return fmt::format(
-      "Session file '{}' is in use by {}; close it there first (its lock is '{}').", session_path,
-      who, LockPath(session_path));
+  return fmt::format("Session file '{}' is in use by {}; close it there first (its lock is '{}').",
+                     session_path, who, LockPath(session_path));
 }
 
 std::string StaleLockMessage(const std::string& session_path, const LockHolder& stale) {

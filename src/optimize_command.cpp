@@ -175,8 +175,8 @@ class SessionRecorder {
 
 int RunOptimize(const OptimizeOptions& o, const ProblemOptions& po) {
   // Held for the whole run: a workbench (or another optimize) must not write the session meanwhile.
-  const Case c = o.no_save ? LoadCaseForCommand(o.session)
-                           : LoadCaseForWriting(o.session, "rotorhq optimize");
+  const Case c =
+      o.no_save ? LoadCaseForCommand(o.session) : LoadCaseForWriting(o.session, "rotorhq optimize");
   const OptimizerSettings s = SettingsFor(c.session, o);
   Problem p = MakeProblem(c, po);
   sessions::ClearStopRequest();

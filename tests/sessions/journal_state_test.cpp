@@ -102,7 +102,8 @@ TEST_F(JournalStateTest, AStateOutsideTheBoundsKeepsTheDesignAndSaysWhy) {
   const LoadedSession back = LoadSession(path_);
   EXPECT_EQ(back.session.design, narrow.design);
   bool said = false;
-  for (const auto& w : back.warnings) said = said || w.find("outside the session's bounds") != std::string::npos;
+  for (const auto& w : back.warnings)
+    said = said || w.find("outside the session's bounds") != std::string::npos;
   EXPECT_TRUE(said);
 }
 
@@ -134,9 +135,10 @@ TEST_F(JournalStateTest, SavingFoldsStateLinesOrKeepsTheLastOneCurrent) {
 TEST(JournalStateParse, StateLinesAndRecordLinesAreToldApart) {
   SessionState st = StateOf(MakePreset("bo105-hover"));
   st.view = {{"selected", "a1"}};
-  const std::string state_line =
-      nlohmann::ordered_json{{"kind", "state"}, {"history_length", 3}, {"state", StateToJson(st)}}
-          .dump();
+  const std::string state_line = nlohmann::ordered_json{
+      {"kind", "state"},
+      {"history_length", 3},
+      {"state", StateToJson(st)}}.dump();
   const JournalContents c = ParseJournal(state_line + "\n{\"kind\": \"state\"}\n", "j");
   ASSERT_EQ(c.states.size(), 1u);
   EXPECT_EQ(c.states[0].history_length, 3u);

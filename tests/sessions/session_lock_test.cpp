@@ -110,8 +110,7 @@ TEST(SessionLock, NoLockInAMissingFolderIsOneSentence) {
     (void)SessionLock::TryAcquire(path, "rotorhq tui");
     FAIL();
   } catch (const FileError& e) {
-    EXPECT_NE(std::string(e.what()).find("missing' does not exist"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("missing' does not exist"), std::string::npos) << e.what();
   }
 }
 

@@ -72,7 +72,9 @@ std::vector<std::pair<std::string, Snapshot>> Variations(const Snapshot& base) {
                "y quit without saving · s save and quit · n stay"};
   out.push_back({"quit question", s});
   s = base;
-  s.prompt = {true, "k_p = k_φ [rad/(rad/s)] =", "-0.4",
+  s.prompt = {true,
+              "k_p = k_φ [rad/(rad/s)] =",
+              "-0.4",
               "-0.3 .. -0.005, now -0.1000; Enter accepts, Esc cancels",
               "-0.4 is outside the bounds of k_p (-0.3 .. -0.005 rad/(rad/s)).",
               "outside -0.3 .. -0.005"};
@@ -226,7 +228,8 @@ TEST(RenderFit, LongMessagesAreWholeInTheLog) {
   auto opt = MakeUnavailableOptimizer("no");
   auto store = MakeSessionFileStore();
   Controller ctl(std::make_unique<Workbench>(doc, testing::BuiltInCharts(), ""),
-                 testing::BuiltInCharts(), Services{&ev, opt.get(), store.get(), nullptr}, {80, 24});
+                 testing::BuiltInCharts(), Services{&ev, opt.get(), store.get(), nullptr},
+                 {80, 24});
   EXPECT_GE(ctl.log().size(), 2u);
   EXPECT_NE(ctl.message().find("l shows all 2 messages"), std::string::npos) << ctl.message();
 }

@@ -139,7 +139,8 @@ TEST(RenderGolden, HelpOverlayAndPrompts) {
   s.help_visible = true;
   ExpectGolden("screen-80x24-help", Render(s, 80, 24));
   s.help_visible = false;
-  s.prompt = {true, "k_β [N·m/rad] =", "5.6e4", "2.5e4 .. 1.2e5, Enter accepts, Esc cancels", "", ""};
+  s.prompt = {true, "k_β [N·m/rad] =", "5.6e4", "2.5e4 .. 1.2e5, Enter accepts, Esc cancels", "",
+              ""};
   ExpectGolden("80x24-status-prompt", RenderPanel(PanelId::kStatus, s, {80, 1}));
   s.prompt = {};
   s.confirm = {true, "Unsaved changes.", "y quit without saving · s save and quit · n stay"};

@@ -64,7 +64,8 @@ ParsedNumber ParseNumber(const std::string& text) {
   }
   if (!ok || i != t.size()) {
     std::string lower;
-    for (char c : t) lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+    for (char c : t)
+      lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
     const std::string_view l = lower;
     const std::string_view sign_free = l.substr(l[0] == '-' || l[0] == '+' ? 1 : 0);
     if (sign_free.starts_with("0x"))
@@ -146,8 +147,7 @@ Controller::Controller(std::unique_ptr<Workbench> workbench, hq::ChartSet charts
 
 double Controller::Now() const {
   if (services_.clock) return services_.clock();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 void Controller::Notify(Severity severity, std::string m) {
@@ -244,7 +244,8 @@ void Controller::JournalStateIfChanged() {
   // Remembered first: a journal that cannot be written says so once per change, not every frame.
   journaled_state_ = now;
   try {
-    services_.store->JournalState(wb_->path(), wb_->DocumentForSave(wb_->UiState(ViewJson(), false)));
+    services_.store->JournalState(wb_->path(),
+                                  wb_->DocumentForSave(wb_->UiState(ViewJson(), false)));
   } catch (const std::exception& e) {
     Error(fmt::format("journal: {}", e.what()));
   }
@@ -348,8 +349,9 @@ bool Controller::TakeOptimizerEvents() {
           std::string text = fmt::format("optimizer {} after {} iteration{} of this run: {}",
                                          ToString(e.state), made, made == 1 ? "" : "s", why);
           if (made == 0 && e.state != OptimizerState::kStopped) {
-            text += "; it made no progress from the design on screen (change the design or the "
-                    "settings, a / g, to go on)";
+            text +=
+                "; it made no progress from the design on screen (change the design or the "
+                "settings, a / g, to go on)";
           }
           if (e.state == OptimizerState::kFailed)
             Warn(text);
@@ -613,7 +615,8 @@ void Controller::PrepareOptimizer(const std::string& why) {
   opt.Prepare(wb_->problem(), wb_->design(), wb_->document().bounds, wb_->settings(),
               wb_->history());
   optimizer_design_ = wb_->design();
-  optimizer_settings_ = sessions::StateToJson({wb_->design(), wb_->settings(), {}})["optimizer"].dump();
+  optimizer_settings_ =
+      sessions::StateToJson({wb_->design(), wb_->settings(), {}})["optimizer"].dump();
   run_start_k_ = CountsSoFar(wb_->history()).k;
   in_run_ = true;
   if (!why.empty()) Info(why);
@@ -831,9 +834,10 @@ void Controller::HandleKey(const Key& key) {
       if (view_.chart_layout == ChartLayout::kGrid) {
         Snapshot probe = MakeSnapshot({}, 0);
         if (!ChartGridFitsScreen(probe, screen_.w, screen_.h)) {
-          Info(fmt::format("the 2×2 grid does not fit {}×{}: one chart is shown until the "
-                           "terminal is larger (← → choose it)",
-                           screen_.w, screen_.h));
+          Info(
+              fmt::format("the 2×2 grid does not fit {}×{}: one chart is shown until the "
+                          "terminal is larger (← → choose it)",
+                          screen_.w, screen_.h));
           return;
         }
       }
@@ -1102,7 +1106,7 @@ void Controller::SubmitPrompt() {
 nlohmann::json Controller::ViewJson() const {
   return {{"selected", VarKey(view_.selected)},
           {"focused_chart", view_.focused_chart},
-          {"chart_layout", !view_.layout_chosen                         ? "auto"
+          {"chart_layout", !view_.layout_chosen                       ? "auto"
                            : view_.chart_layout == ChartLayout::kGrid ? "grid"
                                                                       : "single"},
           {"compact_main", view_.compact_main == CompactMain::kCharts ? "charts" : "time-history"},

@@ -150,7 +150,7 @@ class Controller {
   std::optional<ConfirmKind> confirm_;
   std::string confirm_path_;    ///< the file a kReplace / kOpenLocked question is about
   std::string confirm_holder_;  ///< who holds confirm_path_ (kOpenLocked)
-  std::string lock_holder_;   ///< who holds the session when read_only_
+  std::string lock_holder_;     ///< who holds the session when read_only_
   bool read_only_ = false;
   bool discard_on_open_ = false;  ///< kOpen was answered "discard": the old journal goes aside
   std::vector<LogLine> log_;
@@ -165,7 +165,7 @@ class Controller {
   int run_start_k_ = 0;
   bool in_run_ = false;  ///< a run of this document was prepared and has not ended
   bool optimizer_was_busy_ = false;
-  double busy_since_ = 0;  ///< when the optimizer's current iteration began (Now())
+  double busy_since_ = 0;                ///< when the optimizer's current iteration began (Now())
   std::vector<EvaluationResult> cache_;  ///< most recently used last
   std::optional<Design> last_shown_;     ///< the design of the evaluation the panels showed last
   std::uint64_t tag_ = 1;  ///< document generation: results of a closed document are dropped

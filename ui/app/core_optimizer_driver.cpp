@@ -162,17 +162,17 @@ class CoreOptimizerDriver final : public OptimizerDriver {
           SetState(OptimizerState::kFailed, "cannot start the optimizer: " + error);
           continue;
         }
-        opt->SetRecordCallback([this, raw = opt.get(), r_offsets = r,
-                                run = run_](const IterationRecord& rec) {
-          OptimizerEvent e;
-          e.kind = OptimizerEvent::Kind::kIteration;
-          e.record = rec;
-          e.record.k += r_offsets.k_offset;
-          e.record.function_evaluations += r_offsets.evaluations_offset;
-          e.record.gradient_evaluations += r_offsets.gradients_offset;
-          if (rec.accepted) e.evaluation = std::make_shared<const Evaluation>(raw->current());
-          Push(std::move(e), run);
-        });
+        opt->SetRecordCallback(
+            [this, raw = opt.get(), r_offsets = r, run = run_](const IterationRecord& rec) {
+              OptimizerEvent e;
+              e.kind = OptimizerEvent::Kind::kIteration;
+              e.record = rec;
+              e.record.k += r_offsets.k_offset;
+              e.record.function_evaluations += r_offsets.evaluations_offset;
+              e.record.gradient_evaluations += r_offsets.gradients_offset;
+              if (rec.accepted) e.evaluation = std::make_shared<const Evaluation>(raw->current());
+              Push(std::move(e), run);
+            });
         optimizer_ = std::move(opt);
         if (stop_requested_) {
           stop_requested_ = false;

@@ -193,8 +193,8 @@ class SessionFileStore final : public SessionStore {
     }
     const std::string aside = journal + ".discarded";
     if (std::rename(journal.c_str(), aside.c_str()) != 0) {
-      throw sessions::FileError(fmt::format("Cannot move the journal '{}' aside: {}.", journal,
-                                            std::strerror(errno)));
+      throw sessions::FileError(
+          fmt::format("Cannot move the journal '{}' aside: {}.", journal, std::strerror(errno)));
     }
     persisted_.erase(path);
     return fmt::format("the unsaved work was moved to '{}' (it is not replayed)", aside);

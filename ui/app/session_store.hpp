@@ -35,13 +35,13 @@ class SessionStore {
   virtual LockStatus Lock(const std::string& path) const = 0;
   /// Releases the lock of `path` if this workbench holds it.
   virtual void Unlock(const std::string& path) const = 0;
-  /// Writes a session file atomically (a crash leaves either the old or the new file; FILE.bak keeps
-  /// the previous version) and folds the journal. A path this store has not read or written before
-  /// is a new session: a journal left there by another session is moved aside first (it must not be
-  /// replayed into this one). A path whose lock another program holds is refused (the lock is
-  /// taken for the write when this workbench does not hold it). Returns what the user should know although the save succeeded (the
-  /// journal moved aside, or one that could not be emptied), or "". Throws with one sentence when
-  /// nothing was saved.
+  /// Writes a session file atomically (a crash leaves either the old or the new file; FILE.bak
+  /// keeps the previous version) and folds the journal. A path this store has not read or written
+  /// before is a new session: a journal left there by another session is moved aside first (it must
+  /// not be replayed into this one). A path whose lock another program holds is refused (the lock
+  /// is taken for the write when this workbench does not hold it). Returns what the user should
+  /// know although the save succeeded (the journal moved aside, or one that could not be emptied),
+  /// or "". Throws with one sentence when nothing was saved.
   virtual std::string Save(const std::string& path, const WorkbenchDocument& doc) const = 0;
   /// Writes what SIGHUP / SIGTERM must not lose and returns where: the history records not yet in the
   /// file appended to its journal, or the whole session when there is no file yet.

@@ -29,8 +29,8 @@ struct ViewState {
   CompactSide compact_side = CompactSide::kConstraints;
   int maneuver = 0;  ///< time history: 0 roll, 1 pitch
   bool help = false;
-  bool log = false;     ///< the message log is open
-  int log_scroll = 0;   ///< wrapped lines scrolled back from its newest line
+  bool log = false;                   ///< the message log is open
+  int log_scroll = 0;                 ///< wrapped lines scrolled back from its newest line
   std::optional<int> history_cursor;  ///< browsing: the history entry shown
 };
 

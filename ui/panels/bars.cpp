@@ -53,7 +53,8 @@ void DrawHeader(const Snapshot& s, CellView v) {
   if (s.read_only) marks.push_back({"[read-only]", th.modified});
   if (s.modified) marks.push_back({"[modified]", th.modified});
   if (s.history.browsing)
-    marks.push_back({fmt::format("HISTORY {}/{}", s.history.index + 1, s.history.count), th.history});
+    marks.push_back(
+        {fmt::format("HISTORY {}/{}", s.history.index + 1, s.history.count), th.history});
   const SummaryView& sm = s.summary;
   std::string objective, objective_short, feasibility, feasibility_short, phase;
   if (sm.evaluated && sm.failure.empty()) {
@@ -181,7 +182,8 @@ void DrawStatusLine(const Snapshot& s, CellView v) {
   const std::string keys_short = "? help";
   // Pieces: the activity (or "ready"), OUT OF DATE, the message; the keys when there is room.
   std::string activity;
-  if (st.busy) activity = Disp(fmt::format("{} {}s", st.activity, FormatFixed(st.busy_seconds, 1)), uni);
+  if (st.busy)
+    activity = Disp(fmt::format("{} {}s", st.activity, FormatFixed(st.busy_seconds, 1)), uni);
   const std::string ood = st.out_of_date ? " OUT OF DATE " : "";
   const std::string message = Disp(st.message, uni);
   int x = 0;
@@ -257,7 +259,8 @@ void DrawLogOverlay(const Snapshot& s, CellView v) {
                                                         : th.normal;
     const int tw = TextWidth(l.time) + 2;
     const std::vector<std::string> lines = WrapWords(Disp(l.text, uni), std::max(8, iw - tw));
-    for (std::size_t i = 0; i < lines.size(); ++i) rows.push_back({i == 0 ? l.time : "", lines[i], st});
+    for (std::size_t i = 0; i < lines.size(); ++i)
+      rows.push_back({i == 0 ? l.time : "", lines[i], st});
   }
   const int total = static_cast<int>(rows.size());
   const int scroll = std::clamp(s.log.scroll, 0, std::max(0, total - ih));
@@ -269,9 +272,8 @@ void DrawLogOverlay(const Snapshot& s, CellView v) {
     if (!row.time.empty()) in.Text(1, r, row.time, th.dim);
     in.Text(1 + tw, r, row.text, row.style, iw - tw);
   }
-  const std::string help =
-      fmt::format("{} of {} lines  ↑ ↓ PgUp PgDn Home End scroll  Esc closes",
-                  std::min(total, first + ih), total);
+  const std::string help = fmt::format("{} of {} lines  ↑ ↓ PgUp PgDn Home End scroll  Esc closes",
+                                       std::min(total, first + ih), total);
   in.TextCentered(0, in.width(), in.height() - 1, FitWords(Disp(help, uni), in.width()), th.dim);
 }
 

@@ -416,9 +416,9 @@ void DrawChartPanel(const Snapshot& s, const ChartView& cv, CellView view, Frame
   }
   if (has_yname) {
     std::string y_label, x_label;
-    for (const auto& [yl, xl] : {std::pair{yname, xname}, std::pair{yname, xsym},
-                                 std::pair{ysym, xsym}, std::pair{yname, std::string()},
-                                 std::pair{ysym, std::string()}}) {
+    for (const auto& [yl, xl] :
+         {std::pair{yname, xname}, std::pair{yname, xsym}, std::pair{ysym, xsym},
+          std::pair{yname, std::string()}, std::pair{ysym, std::string()}}) {
       if (has_xname && !xl.empty()) continue;  // the x name has its own row
       const int need = TextWidth(yl) + (xl.empty() ? 0 : 2 + TextWidth(xl));
       if (need <= W) {
@@ -477,8 +477,8 @@ void DrawChartArea(const Snapshot& s, CellView view, Frame frame) {
     const ChartView& cv = s.charts[static_cast<std::size_t>(i)];
     forms.title = std::max(forms.title, PlanTitle(s, cv, cell.w, frame, 0).form);
     if (cv.has_point) {
-      forms.readout = std::max(
-          forms.readout, ReadoutForm(cv, ReadoutWidth(cell.w, frame), s.display.unicode, 0));
+      forms.readout = std::max(forms.readout,
+                               ReadoutForm(cv, ReadoutWidth(cell.w, frame), s.display.unicode, 0));
     }
   }
   for (int i = 0; i < static_cast<int>(s.charts.size()) && i < 4; ++i) {

@@ -52,9 +52,8 @@ void DrawConstraintsPanel(const Snapshot& s, CellView view, Frame frame) {
   if (wide && needed() > W) w_value = 0;
   int grad_width = w_grad_min;
   for (const auto& c : s.constraints) grad_width = std::max(grad_width, TextWidth(c.gradient));
-  const int w_grad =
-      std::max(w_grad_min, std::min(wide ? std::max(12, grad_width) : grad_width,
-                                    W - (needed() - w_grad_min)));
+  const int w_grad = std::max(w_grad_min, std::min(wide ? std::max(12, grad_width) : grad_width,
+                                                   W - (needed() - w_grad_min)));
   // "full-central" where only "full-c" fits.
   auto grad_label = [&](const std::string& g) {
     const auto dash = g.find('-');

@@ -63,8 +63,7 @@ void DrawTimeHistoryPanel(const Snapshot& s, CellView view, Frame frame) {
         x += v.Text(x, 0, o, th.normal);
       }
     }
-    if (!input.empty() && x + 3 + TextWidth(input) <= W)
-      v.Text(x, 0, "   " + input, th.dim);
+    if (!input.empty() && x + 3 + TextWidth(input) <= W) v.Text(x, 0, "   " + input, th.dim);
   }
   const int nch = static_cast<int>(t.channels.size());
   const int axis_rows = 1;

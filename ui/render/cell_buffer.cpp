@@ -378,7 +378,8 @@ void TextCutRecorder::Report(std::u32string_view text, std::size_t shown_from,
   if (!lost) return;
   TextCut cut;
   for (char32_t c : text) AppendUtf8(cut.text, c);
-  for (std::size_t i = shown_from; i < shown_to && i < text.size(); ++i) AppendUtf8(cut.shown, text[i]);
+  for (std::size_t i = shown_from; i < shown_to && i < text.size(); ++i)
+    AppendUtf8(cut.shown, text[i]);
   g_recorder->cuts_.push_back(std::move(cut));
 }
 

@@ -90,9 +90,9 @@ struct TextCut {
 };
 
 /// While one is alive, every text cut short on this thread (by a width limit or the edge of its
-/// view, in CellBuffer::Text, CellView::Text / TextRight / TextCentered, or by PadRight) is recorded,
-/// unless only blanks were cut. The snapshot tests use it to check that no word or number is cut
-/// at the supported terminal sizes. Recorders nest (the innermost records).
+/// view, in CellBuffer::Text, CellView::Text / TextRight / TextCentered, or by PadRight) is
+/// recorded, unless only blanks were cut. The snapshot tests use it to check that no word or number
+/// is cut at the supported terminal sizes. Recorders nest (the innermost records).
 class TextCutRecorder {
  public:
   TextCutRecorder();

@@ -81,7 +81,7 @@ struct OptimizerView {
   std::string roll_gradient;  ///< gradient method of the roll quickness constraint, "tf3"
   std::string pitch_gradient;
   std::string gradient_description;  ///< e.g. "three poles and one zero, Eq. (5)"
-  int iteration = 0;      ///< the session's iteration count (k of the last iteration)
+  int iteration = 0;                 ///< the session's iteration count (k of the last iteration)
   int run_iteration = 0;  ///< iterations of the current run (each run may make max_iterations)
   bool in_run = false;    ///< a run is prepared (run_iteration counts its iterations)
   int max_iterations = 0;
