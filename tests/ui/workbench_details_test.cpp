@@ -55,10 +55,10 @@ struct Bench {
   double now = 50.0;
   explicit Bench(WorkbenchDocument doc = NewDocument(), Size screen = {120, 36}) {
     Services sv{&evaluator, &optimizer, store.get(), MakeLowOrderOverlay()};
-    sv.clock = [this] { return now; };
     ctl = std::make_unique<Controller>(
         std::make_unique<Workbench>(std::move(doc), testing::BuiltInCharts(), ""),
         testing::BuiltInCharts(), sv, screen);
+    ctl->SetClock([this] { return now; });
   }
   void Keys(const std::string& keys) {
     for (char c : keys) ctl->HandleKey(Key::Char(static_cast<char32_t>(c)));

@@ -107,8 +107,8 @@ struct Bench {
     if (!path.empty() && store->Exists(path)) doc = store->Load(path);
     auto wb = std::make_unique<Workbench>(std::move(doc), testing::BuiltInCharts(), path);
     Services sv{&evaluator, &optimizer, store.get(), nullptr};
-    sv.clock = [this] { return now; };
     ctl = std::make_unique<Controller>(std::move(wb), testing::BuiltInCharts(), sv, screen);
+    ctl->SetClock([this] { return now; });
   }
   void Keys(const std::string& keys) {
     for (char c : keys) ctl->HandleKey(Key::Char(static_cast<char32_t>(c)));

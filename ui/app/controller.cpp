@@ -146,7 +146,7 @@ Controller::Controller(std::unique_ptr<Workbench> workbench, hq::ChartSet charts
 }
 
 double Controller::Now() const {
-  if (services_.clock) return services_.clock();
+  if (clock_) return clock_();
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 

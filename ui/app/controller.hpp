@@ -30,8 +30,6 @@ struct Services {
   OptimizerDriver* optimizer = nullptr;
   const SessionStore* store = nullptr;
   std::shared_ptr<const ResponseOverlay> overlay;  ///< for evaluations handed over by the optimizer
-  /// Monotonic seconds (the busy timer); null: std::chrono::steady_clock.
-  std::function<double()> clock;
 };
 
 class Controller {
@@ -63,6 +61,8 @@ class Controller {
   void ShowExternalOutput(const std::string& first_line);
   /// An evaluation or an optimizer iteration is in progress (the screen animates).
   bool Busy() const;
+  /// The clock of the busy timer, monotonic seconds (tests); std::chrono::steady_clock by default.
+  void SetClock(std::function<double()> clock) { clock_ = std::move(clock); }
   /// The terminal's size changed (the default chart layout of a newly opened document depends on
   /// it; the grid is shown only where it fits).
   void SetScreen(Size screen);
@@ -166,6 +166,7 @@ class Controller {
   bool in_run_ = false;  ///< a run of this document was prepared and has not ended
   bool optimizer_was_busy_ = false;
   double busy_since_ = 0;                ///< when the optimizer's current iteration began (Now())
+  std::function<double()> clock_;  ///< SetClock; null: std::chrono::steady_clock
   std::vector<EvaluationResult> cache_;  ///< most recently used last
   std::optional<Design> last_shown_;     ///< the design of the evaluation the panels showed last
   std::uint64_t tag_ = 1;  ///< document generation: results of a closed document are dropped

@@ -197,12 +197,14 @@ void DrawStatusLine(const Snapshot& s, CellView v) {
     --room;
     const int want_message = message.empty() ? 0 : std::min(TextWidth(message) + 2, room / 2);
     const int ood_w = ood.empty() ? 0 : TextWidth(ood) + 2;
-    std::string a = " " + activity;
+    // (fmt::format, not " " + text: GCC 12 warns falsely on the latter, -Wrestrict, PR105329.)
+    std::string a = fmt::format(" {}", activity);
     const int a_room = room - want_message - ood_w;
     if (TextWidth(a) > a_room) {
       // Keep the time at the end: "⠋ evaluating k_p = -0.09… 1.2s".
       const std::string secs = fmt::format(" {}s", FormatFixed(st.busy_seconds, 1));
-      std::string words = FitWords(" " + Disp(st.activity, uni), a_room - TextWidth(secs));
+      std::string words =
+          FitWords(fmt::format(" {}", Disp(st.activity, uni)), a_room - TextWidth(secs));
       a = words + secs;
       if (TextWidth(a) > a_room) a = secs;
     }
