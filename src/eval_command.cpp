@@ -64,7 +64,12 @@ Json EvaluationToJson(const Problem& p, const Evaluation& ev) {
                       {"lag_rad_s", ev.frequencies.lag_rad_s}};
   j["constraints"] = Json::array();
   for (const auto& c : ev.constraints) {
-    Json cj = {{"name", c.name}, {"value", c.value}, {"feasible", c.feasible}, {"detail", c.detail}};
+    Json cj = {{"name", c.name},
+               {"status", c.known ? "known" : "unknown"},
+               {"value", c.known ? Json(c.value) : Json(nullptr)},
+               {"feasible", c.feasible},
+               {"detail", c.detail}};
+    if (!c.known) cj["reason"] = c.detail;
     cj["level"] = c.level ? Json(*c.level) : Json(nullptr);
     if (!c.chart_id.empty()) cj["chart"] = c.chart_id;
     j["constraints"].push_back(cj);
@@ -94,6 +99,7 @@ Json EvaluationToJson(const Problem& p, const Evaluation& ev) {
                          {"roll_deg2_s", ev.roll.control_effort},
                          {"pitch_deg2_s", ev.pitch.control_effort}};
   j["violation"] = ev.violation;
+  j["unknown_constraints"] = ev.unknown_constraints;
   j["objective"] = ev.objective();
   j["objective_kind"] = ev.feasible ? "control effort (deg^2 s)" : "sum of constraint violations";
   j["feasible"] = ev.feasible;
@@ -125,6 +131,10 @@ void PrintEvaluation(const Case& c, const Problem& p, const Evaluation& ev) {
   }
   fmt::print("\nConstraints (g <= 0 is feasible; chart distances in the chart's scaled axes, stability in 1/s)\n");
   for (const auto& k : ev.constraints) {
+    if (!k.known) {
+      fmt::print("  ? {:<28} g =   unknown           {}\n", k.name, k.detail);
+      continue;
+    }
     fmt::print("  {} {:<28} g = {:+9.4f}  {}  {}\n", k.feasible ? " " : "!", k.name, k.value,
                k.level ? fmt::format("Level {}", *k.level) : std::string("       "), k.detail);
   }
@@ -152,9 +162,14 @@ void PrintEvaluation(const Case& c, const Problem& p, const Evaluation& ev) {
              ev.roll.quickness.delta_pk_rad * kDeg, ev.roll.quickness.delta_min_rad * kDeg,
              ev.roll.quickness.rate_pk_rad_s * kDeg, ev.pitch.quickness.delta_pk_rad * kDeg,
              ev.pitch.quickness.delta_min_rad * kDeg, ev.pitch.quickness.rate_pk_rad_s * kDeg);
-  fmt::print("Objective: control effort J = {:.4f} deg^2 s (roll {:.4f}, pitch {:.4f}); {}\n", ev.control_effort,
-             ev.roll.control_effort, ev.pitch.control_effort,
-             ev.feasible ? "feasible" : fmt::format("INFEASIBLE, sum of violations {:.4f}", ev.violation));
+  fmt::print("Objective: control effort J = {:.4f} deg^2 s (roll {:.4f}, pitch {:.4f}); {}\n",
+             ev.control_effort, ev.roll.control_effort, ev.pitch.control_effort,
+             ev.feasible
+                 ? "feasible"
+                 : fmt::format("INFEASIBLE, sum of violations {:.4f}{}", ev.violation,
+                               ev.unknown_constraints ? fmt::format(", {} constraint(s) unknown",
+                                                                    ev.unknown_constraints)
+                                                      : ""));
 }
 
 }  // namespace

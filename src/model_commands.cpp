@@ -1,6 +1,7 @@
 // trim, linearize, modes and simulate on the current case.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <sstream>
@@ -114,13 +115,54 @@ int RunLinearize(const CommonOptions& o) {
   return kExitOk;
 }
 
-void PrintModes(const std::vector<Mode>& modes) {
-  fmt::print("  {:<26} {:>10} {:>10} {:>9} {:>8} {:>7}  {}\n", "mode", "real 1/s", "imag rad/s", "wn rad/s",
-             "damping", "/rev", "dominant state");
-  for (const Mode& m : modes) {
-    fmt::print("  {:<26} {:>10.4f} {:>10.4f} {:>9.3f} {:>8.3f} {:>7.3f}  {}\n", m.name, m.eigenvalue.real(),
-               m.eigenvalue.imag(), m.natural_frequency_rad_s, m.damping_ratio, m.frequency_per_rev,
-               StateTable()[static_cast<std::size_t>(m.dominant_state)].name);
+// The blocks that carry at least 10 % of a mode's participation, largest first ("flap cyclic 35%,
+// ...").
+std::string ContentText(const Mode& m) {
+  std::vector<int> blocks;
+  for (int b = 0; b < kNumModeBlocks; ++b) {
+    if (m.block_participation[static_cast<std::size_t>(b)] >= 0.1) blocks.push_back(b);
+  }
+  std::stable_sort(blocks.begin(), blocks.end(), [&](int a, int b) {
+    return m.block_participation[static_cast<std::size_t>(a)] >
+           m.block_participation[static_cast<std::size_t>(b)];
+  });
+  std::string text;
+  for (int b : blocks) {
+    if (!text.empty()) text += ", ";
+    text += fmt::format("{} {:.0f}%", ModeBlockName(static_cast<ModeBlock>(b)),
+                        100.0 * m.block_participation[static_cast<std::size_t>(b)]);
+  }
+  return text;
+}
+
+void PrintModes(const ModeSet& set) {
+  fmt::print("  {:<28} {:>10} {:>10} {:>9} {:>8} {:>7}  {:<10} {}\n", "mode", "real 1/s",
+             "imag rad/s", "wn rad/s", "damping", "/rev", "dominant",
+             "participation (blocks >= 10 %)");
+  for (const Mode& m : set.modes) {
+    fmt::print("  {:<28} {:>10.4f} {:>10.4f} {:>9.3f} {:>8.3f} {:>7.3f}  {:<10} {}\n", m.name,
+               m.eigenvalue.real(), m.eigenvalue.imag(), m.natural_frequency_rad_s, m.damping_ratio,
+               m.frequency_per_rev, StateTable()[static_cast<std::size_t>(m.dominant_state)].name,
+               ContentText(m));
+  }
+  if (!set.message.empty()) fmt::print("  no modes: {}\n", set.message);
+  fmt::print(
+      "  rotor groups (own mode's share of the group's states; g uses the least stable of own and "
+      "coupled):\n");
+  for (RotorGroup g : AllRotorGroups()) {
+    const RotorGroupIdentification& id = set[g];
+    if (!id.identified) {
+      fmt::print("    {:<18} UNKNOWN: {}\n", RotorGroupName(g), id.reason);
+      continue;
+    }
+    const Mode& own = set.modes[static_cast<std::size_t>(id.mode)];
+    std::string coupled;
+    for (int k : id.coupled_modes) {
+      const Mode& c = set.modes[static_cast<std::size_t>(k)];
+      coupled += fmt::format(", coupled {:.4f}{:+.4f}j", c.eigenvalue.real(), c.eigenvalue.imag());
+    }
+    fmt::print("    {:<18} {:.4f}{:+.4f}j  share {:.0f}%{}\n", RotorGroupName(g),
+               own.eigenvalue.real(), own.eigenvalue.imag(), 100.0 * id.share, coupled);
   }
 }
 
@@ -128,14 +170,16 @@ int RunModes(const CommonOptions& o, bool bare) {
   const Trimmed t = TrimCase(LoadCaseForCommand(o.session));
   if (!t.trim.converged()) return ReportTrimFailure(t.trim);
   const Linearization lin = Linearize(t.params, t.trim);
-  const auto cl = ComputeModes(lin.closed_loop, t.params.omega_rad_s);
-  const auto ba = ComputeModes(lin.bare_airframe, t.params.omega_rad_s);
+  const ModeSet cl = ComputeModes(lin.closed_loop, t.params.omega_rad_s);
+  const ModeSet ba = ComputeModes(lin.bare_airframe, t.params.omega_rad_s);
   if (o.json) {
     Json j;
     j["closed_loop"] = Json::array();
-    for (const auto& m : cl) j["closed_loop"].push_back(ModeToJson(m));
+    for (const auto& m : cl.modes) j["closed_loop"].push_back(ModeToJson(m));
+    j["closed_loop_rotor_groups"] = RotorGroupsToJson(cl);
     j["bare_airframe"] = Json::array();
-    for (const auto& m : ba) j["bare_airframe"].push_back(ModeToJson(m));
+    for (const auto& m : ba.modes) j["bare_airframe"].push_back(ModeToJson(m));
+    j["bare_airframe_rotor_groups"] = RotorGroupsToJson(ba);
     fmt::print("{}\n", j.dump(2));
     return kExitOk;
   }

@@ -60,15 +60,51 @@ Json TrimToJson(const TrimResult& t) {
 }
 
 Json ModeToJson(const Mode& m) {
+  Json blocks = Json::object();
+  for (int b = 0; b < kNumModeBlocks; ++b) {
+    blocks[std::string(ModeBlockName(static_cast<ModeBlock>(b)))] =
+        m.block_participation[static_cast<std::size_t>(b)];
+  }
   return {{"name", m.name},
           {"group", std::string(GroupName(m.group))},
+          {"rotor_group",
+           m.rotor_group ? Json(std::string(RotorGroupName(*m.rotor_group))) : Json(nullptr)},
+          {"coupled", m.coupled},
+          {"participation", blocks},
+          {"flap_whirl_rad_s", m.flap_whirl_rad_s},
+          {"lag_whirl_rad_s", m.lag_whirl_rad_s},
           {"real_per_s", m.eigenvalue.real()},
           {"imag_rad_s", m.eigenvalue.imag()},
           {"natural_frequency_rad_s", m.natural_frequency_rad_s},
           {"damped_frequency_rad_s", m.damped_frequency_rad_s},
           {"frequency_per_rev", m.frequency_per_rev},
           {"damping_ratio", m.damping_ratio},
-          {"dominant_state", std::string(StateTable()[static_cast<std::size_t>(m.dominant_state)].name)}};
+          {"dominant_state",
+           std::string(StateTable()[static_cast<std::size_t>(m.dominant_state)].name)}};
+}
+
+Json RotorGroupsToJson(const ModeSet& modes) {
+  Json j = Json::array();
+  for (RotorGroup g : AllRotorGroups()) {
+    const RotorGroupIdentification& id = modes[g];
+    Json r = {{"group", std::string(RotorGroupName(g))}, {"identified", id.identified}};
+    if (id.identified) {
+      auto eig = [&](int k) {
+        const Mode& m = modes.modes[static_cast<std::size_t>(k)];
+        return Json{{"real_per_s", m.eigenvalue.real()}, {"imag_rad_s", m.eigenvalue.imag()}};
+      };
+      r["mode"] = eig(id.mode);
+      r["share"] = id.share;
+      r["coupled_modes"] = Json::array();
+      for (int k : id.coupled_modes) r["coupled_modes"].push_back(eig(k));
+      const Mode* worst = modes.LeastStable(g);
+      r["least_stable_real_per_s"] = worst->eigenvalue.real();
+    } else {
+      r["reason"] = id.reason;
+    }
+    j.push_back(r);
+  }
+  return j;
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& text, bool overwrite) {

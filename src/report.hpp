@@ -23,6 +23,9 @@ Json ToJson(const Eigen::MatrixXd& m);
 Json ToJson(const LinearModel& model);
 Json TrimToJson(const TrimResult& trim);
 Json ModeToJson(const Mode& mode);
+/// The identification of the eight rotor groups: own mode, share, coupled modes, or why not
+/// identified.
+Json RotorGroupsToJson(const ModeSet& modes);
 
 /// Writes `text` to `path` atomically (temporary file in the same folder, fsync, rename). Refuses to
 /// replace an existing file unless `overwrite` (throws UsageError with one sentence).

@@ -457,9 +457,22 @@ bool AddFiniteDifferenceGradients(PerturbationSet& set, ProblemGradient& pg, boo
       pg.constraints[static_cast<std::size_t>(index)][ii] = chart_eval->distance.dg_dx * dx + chart_eval->distance.dg_dy * dy;
     }
     // Stability constraints from the perturbed modes.
-    const auto stab = StabilityConstraints(ComputeModes(cl, omega), cs);
+    // Continuation from the baseline: a perturbed design's groups follow the baseline's modes, so a
+    // group whose content two modes share almost equally cannot jump between them within a step.
+    ModeOptions mo;
+    mo.reference = &base.closed_loop_modes;
+    const auto stab = StabilityConstraints(ComputeModes(cl, omega, mo), cs);
     for (std::size_t k = 0; k < stab.size(); ++k) {
       const int index = kFlapCollectiveStability + static_cast<int>(k);
+      const ConstraintValue& b = base.constraints[static_cast<std::size_t>(index)];
+      if (!b.known || !stab[k].known) {
+        pg.message = fmt::format(
+            "{} is unknown {}: {}", b.name,
+            b.known ? fmt::format("at the design perturbed in {}", DesignTable()[ii].name)
+                    : "at the baseline",
+            b.known ? stab[k].detail : b.detail);
+        return false;
+      }
       pg.constraints[static_cast<std::size_t>(index)][ii] =
           (stab[k].value - base.constraints[static_cast<std::size_t>(index)].value) / p.step;
     }

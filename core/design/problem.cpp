@@ -14,10 +14,6 @@ namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-constexpr std::array<std::string_view, 8> kRotorModeNames = {
-    "flap collective", "flap regressive", "flap progressive", "flap differential",
-    "lag collective",  "lag regressive",  "lag progressive",  "lag differential"};
-
 }  // namespace
 
 void ManeuverSettings::Validate() const {
@@ -135,47 +131,76 @@ ChartEvaluation PlaceOnChart(const hq::Chart& chart, hq::ChartPoint point) {
   return e;
 }
 
-std::vector<ConstraintValue> StabilityConstraints(const std::vector<Mode>& modes, const ConstraintSettings& s) {
+std::vector<ConstraintValue> StabilityConstraints(const ModeSet& modes,
+                                                  const ConstraintSettings& s) {
   std::vector<ConstraintValue> out;
-  for (std::size_t k = 0; k < kRotorModeNames.size(); ++k) {
-    const std::string type(kRotorModeNames[k]);
-    const StateGroup group = k < 4 ? StateGroup::kFlap : StateGroup::kLag;
-    const Mode* worst = nullptr;
-    for (const Mode& m : modes) {
-      if (m.name == type && (!worst || m.eigenvalue.real() > worst->eigenvalue.real())) worst = &m;
-    }
+  auto eig = [](const Mode& m) {
+    return fmt::format("{:+.4f}{:+.3f}j 1/s", m.eigenvalue.real(), m.eigenvalue.imag());
+  };
+  for (RotorGroup g : AllRotorGroups()) {
+    const RotorGroupIdentification& id = modes[g];
     ConstraintValue c;
-    c.name = std::string(ConstraintNames()[static_cast<std::size_t>(kFlapCollectiveStability) + k]);
+    c.name = std::string(ConstraintNames()[static_cast<std::size_t>(kFlapCollectiveStability +
+                                                                    static_cast<int>(g))]);
     c.kind = ConstraintKind::kRotorStability;
-    if (worst) {
-      c.detail = fmt::format("{:+.4f}{:+.3f}j 1/s", worst->eigenvalue.real(), worst->eigenvalue.imag());
-    } else {
-      // Not identified at this design (e.g. merged into a body mode): the least stable mode of the group
-      // stands in, so the constraint list keeps its size and stays conservative.
-      for (const Mode& m : modes) {
-        if (m.group == group && (!worst || m.eigenvalue.real() > worst->eigenvalue.real())) worst = &m;
+    if (const Mode* worst = modes.LeastStable(g)) {
+      c.value = worst->eigenvalue.real() + s.rotor_stability_margin_per_s;
+      const Mode& own = modes.modes[static_cast<std::size_t>(id.mode)];
+      c.detail = eig(*worst);
+      if (!id.coupled_modes.empty()) {
+        c.detail += worst == &own ? fmt::format(" (own mode; {} coupled mode(s) more stable)",
+                                                id.coupled_modes.size())
+                                  : fmt::format(" (coupled mode; own mode {})", eig(own));
       }
-      c.detail = worst ? fmt::format("not identified; least stable {} mode {} ({:+.4f} 1/s) used",
-                                     GroupName(group), worst->name, worst->eigenvalue.real())
-                       : "no rotor mode of this group";
+    } else {
+      // Not identified: the constraint cannot be evaluated. Its value is only a finite best guess
+      // (the least stable mode carrying any of the group's content) for records, never a result.
+      c.known = false;
+      const Mode* guess = nullptr;
+      for (const Mode& m : modes.modes) {
+        if (m.group == StateGroup::kFcs) continue;
+        const bool flap = static_cast<int>(g) < static_cast<int>(RotorGroup::kLagCollective);
+        const double content = m.group_participation[static_cast<std::size_t>(
+            flap ? StateGroup::kFlap : StateGroup::kLag)];
+        if (content >= 0.05 && (!guess || m.eigenvalue.real() > guess->eigenvalue.real()))
+          guess = &m;
+      }
+      c.value = guess ? guess->eigenvalue.real() + s.rotor_stability_margin_per_s : 0.0;
+      c.detail =
+          fmt::format("unknown: the {} mode is not identified: {}", RotorGroupName(g), id.reason);
     }
-    c.value = worst ? worst->eigenvalue.real() + s.rotor_stability_margin_per_s : -1.0;
-    c.feasible = c.value <= 0.0;
+    c.feasible = c.known && c.value <= 0.0;
     out.push_back(c);
   }
   ConstraintValue cl;
   cl.name = std::string(ConstraintNames()[kClosedLoopStability]);
   cl.kind = ConstraintKind::kClosedLoopStability;
   const Mode* worst = nullptr;
-  for (const Mode& m : modes) {
+  for (const Mode& m : modes.modes) {
     if (m.rotor() || m.group == StateGroup::kFcs) continue;  // command-model poles are exact, not modes
     if (!worst || m.eigenvalue.real() > worst->eigenvalue.real()) worst = &m;
   }
-  cl.value = worst ? worst->eigenvalue.real() + s.closed_loop_margin_per_s : -1.0;
-  cl.feasible = cl.value <= 0.0;
-  if (worst) cl.detail = fmt::format("least stable: {} {:+.4f}{:+.3f}j 1/s", worst->name, worst->eigenvalue.real(), worst->eigenvalue.imag());
+  if (worst) {
+    cl.value = worst->eigenvalue.real() + s.closed_loop_margin_per_s;
+    cl.feasible = cl.value <= 0.0;
+    cl.detail = fmt::format("least stable: {} {}", worst->name, eig(*worst));
+  } else {
+    cl.known = false;
+    cl.detail = modes.modes.empty() ? fmt::format("unknown: no modes ({})", modes.message)
+                                    : "unknown: no airframe mode";
+  }
   out.push_back(cl);
   return out;
+}
+
+std::string UnknownConstraintsText(const Evaluation& ev) {
+  std::string text;
+  for (const ConstraintValue& c : ev.constraints) {
+    if (c.known) continue;
+    if (!text.empty()) text += "; ";
+    text += c.name + " " + c.detail;
+  }
+  return text;
 }
 
 namespace {
@@ -259,7 +284,9 @@ Evaluation Evaluate(const Problem& problem, const Design& design, const Evaluate
   }
   ev.frequencies = CoupledBladeFrequencies(m, ev.trim);
   ev.linearization = Linearize(m, ev.trim);
-  ev.closed_loop_modes = ComputeModes(ev.linearization.closed_loop, m.omega_rad_s);
+  ModeOptions mo;
+  mo.reference = options.reference_modes;
+  ev.closed_loop_modes = ComputeModes(ev.linearization.closed_loop, m.omega_rad_s, mo);
   if (cancelled()) return finish();
 
   // Small amplitude: attitude responses to the pilot's attitude commands, closed loop.
@@ -316,7 +343,10 @@ Evaluation Evaluate(const Problem& problem, const Design& design, const Evaluate
   ev.violation = 0.0;
   ev.feasible = true;
   for (const auto& c : ev.constraints) {
-    if (c.value > 0.0) {
+    if (!c.known) {
+      ++ev.unknown_constraints;
+      ev.feasible = false;
+    } else if (c.value > 0.0) {
       ev.violation += c.value;
       ev.feasible = false;
     }

@@ -112,7 +112,12 @@ struct ManeuverEvaluation {
 struct ConstraintValue {
   std::string name;
   ConstraintKind kind = ConstraintKind::kQuickness;
-  double value = 0;          ///< g; g <= 0 is feasible
+  /// g; g <= 0 is feasible. For an unknown constraint (known == false) a finite best guess that
+  /// must not be read as a result: the least stable mode carrying any of the group's content.
+  double value = 0;
+  /// False when the constraint cannot be evaluated at this design (a rotor group whose mode cannot
+  /// be identified): it is then never feasible, and `detail` says why.
+  bool known = true;
   bool feasible = false;
   std::optional<int> level;  ///< ADS-33 level for chart constraints
   std::string chart_id;      ///< for chart constraints
@@ -128,13 +133,15 @@ struct Evaluation {
   TrimResult trim;
   BladeFrequencies frequencies;
   Linearization linearization;
-  std::vector<Mode> closed_loop_modes;
+  ModeSet closed_loop_modes;
   ManeuverEvaluation roll, pitch;
   hq::BandwidthResult roll_bandwidth, pitch_bandwidth;
   ChartEvaluation roll_quickness, pitch_quickness, roll_bandwidth_chart, pitch_bandwidth_chart;
   std::vector<ConstraintValue> constraints;  ///< kNumConstraints entries when status == kOk
   double control_effort = 0;  ///< J, deg^2 s
-  double violation = 0;       ///< sum of max(g_j, 0)
+  double violation = 0;       ///< sum of max(g_j, 0) over the known constraints
+  int unknown_constraints =
+      0;  ///< constraints that cannot be evaluated (each makes the design infeasible)
   bool feasible = false;
   /// The optimization objective: J when feasible, the sum of violations otherwise (the paper's two
   /// formulations).
@@ -146,6 +153,9 @@ struct Evaluation {
 struct EvaluateOptions {
   /// Called between stages; return false to cancel (status kCancelled).
   std::function<bool()> keep_going;
+  /// The closed-loop modes of a neighbouring design: the rotor groups follow them (continuation,
+  /// modes.hpp); nullptr: identified at this design alone.
+  const ModeSet* reference_modes = nullptr;
 };
 
 /// Evaluates one design: trim, linearization, modes, both manoeuvres, bandwidths, charts, constraints,
@@ -161,9 +171,17 @@ double ControlEffort(const std::vector<double>& t_s, const Eigen::MatrixXd& cont
 /// Chart point and geometry of `point` on `chart` (Level, signed distance to the Level 1 boundary).
 ChartEvaluation PlaceOnChart(const hq::Chart& chart, hq::ChartPoint point);
 
-/// The rotor-stability and closed-loop-stability constraint values (g, 1/s) from a mode list; index i
-/// of the result corresponds to constraint kFlapCollectiveStability + i.
-std::vector<ConstraintValue> StabilityConstraints(const std::vector<Mode>& modes, const ConstraintSettings& s);
+/// The rotor-stability and closed-loop-stability constraint values (g, 1/s) from the closed-loop
+/// modes; index i of the result corresponds to constraint kFlapCollectiveStability + i. A rotor
+/// group's g is Re lambda + margin of its least stable mode (its own or a coupled one); a group
+/// that is not identified gives an unknown constraint. The closed-loop constraint takes every mode
+/// that is neither a rotor mode nor a command-model pole.
+std::vector<ConstraintValue> StabilityConstraints(const ModeSet& modes,
+                                                  const ConstraintSettings& s);
+
+/// Names of the unknown constraints of an evaluation with their reasons, "; "-separated ("" if
+/// none).
+std::string UnknownConstraintsText(const Evaluation& ev);
 
 /// The pilot input of manoeuvre `axis` (kLateral for roll, kLongitudinal for pitch).
 StepInput ManeuverInput(const ManeuverSettings& s, int axis);

@@ -102,6 +102,26 @@ nlopt_algorithm ToNlopt(Algorithm a) {
 
 }  // namespace
 
+CandidateVerdict JudgeCandidate(const Evaluation& current, const Evaluation& candidate) {
+  CandidateVerdict v;
+  if (!candidate.ok()) {
+    v.note = "candidate could not be evaluated";
+  } else if (candidate.unknown_constraints > 0) {
+    // An unknown constraint counts as violated: such a candidate is never accepted.
+    v.note = "candidate has constraints that cannot be evaluated, counted as violated (" +
+             UnknownConstraintsText(candidate) + ")";
+  } else if (current.feasible) {
+    v.accept = candidate.feasible && candidate.control_effort < current.control_effort;
+    if (!v.accept)
+      v.note =
+          candidate.feasible ? "candidate does not lower the effort" : "candidate is infeasible";
+  } else {
+    v.accept = candidate.feasible || candidate.violation < current.violation;
+    if (!v.accept) v.note = "candidate does not reduce the constraint violation";
+  }
+  return v;
+}
+
 Optimizer::Optimizer(Problem problem, const Design& start, const OptimizerSettings& settings, const DesignBounds& bounds)
     : problem_(std::move(problem)), settings_(settings), bounds_(bounds) {
   settings_.Validate();
@@ -128,6 +148,14 @@ Optimizer::Optimizer(Problem problem, const Design& start, const OptimizerSettin
   history_.push_back(r);
   if (!current_->ok()) {
     Finish(OptimizerStatus::kEvaluationFailed, "the starting design cannot be evaluated: " + current_->message);
+    return;
+  }
+  if (current_->unknown_constraints > 0) {
+    // Neither phase can start from a design whose constraints cannot all be evaluated: no gradient
+    // exists for an unknown constraint, and "feasible" could not be vouched for.
+    Finish(OptimizerStatus::kEvaluationFailed,
+           "the starting design has constraints that cannot be evaluated: " +
+               UnknownConstraintsText(*current_));
     return;
   }
   if (free_.empty()) {
@@ -162,6 +190,11 @@ IterationRecord Optimizer::MakeRecord(const Evaluation& ev, const std::string& k
   r.gradient_evaluations = summary_.gradient_evaluations;
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
   r.note = ev.ok() ? note : (note.empty() ? ev.message : note + ": " + ev.message);
+  if (ev.ok() && ev.unknown_constraints > 0 &&
+      note.find("cannot be evaluated") == std::string::npos) {
+    r.note += (r.note.empty() ? "" : "; ") + std::string("constraints that cannot be evaluated: ") +
+              UnknownConstraintsText(ev);
+  }
   return r;
 }
 
@@ -343,6 +376,9 @@ std::optional<IterationRecord> Optimizer::Step() {
     }
     EvaluateOptions eo;
     eo.keep_going = [this] { return KeepGoing(); };
+    // The candidate's rotor groups follow the current design's modes (continuation), the ones its
+    // linearized constraints were built on.
+    eo.reference_modes = &current_->closed_loop_modes;
     auto next = std::make_unique<Evaluation>(Evaluate(problem_, *candidate, eo));
     ++summary_.function_evaluations;
     if (next->status == EvaluationStatus::kCancelled) {
@@ -350,17 +386,7 @@ std::optional<IterationRecord> Optimizer::Step() {
       return std::nullopt;
     }
     const Evaluation& cur = *current_;
-    bool accept = false;
-    std::string note;
-    if (!next->ok()) {
-      note = "candidate could not be evaluated";
-    } else if (cur.feasible) {
-      accept = next->feasible && next->control_effort < cur.control_effort;
-      if (!accept) note = next->feasible ? "candidate does not lower the effort" : "candidate is infeasible";
-    } else {
-      accept = next->feasible || next->violation < cur.violation;
-      if (!accept) note = "candidate does not reduce the constraint violation";
-    }
+    const auto [accept, note] = JudgeCandidate(cur, *next);
     if (!accept) {
       ++summary_.rejected;
       IterationRecord rej = MakeRecord(*next, "rejected", false, fmt::format("{}; move limit {:.3g} -> {:.3g}", note, move_limit_, 0.5 * move_limit_));

@@ -49,6 +49,16 @@ enum class OptimizerStatus {
 };
 std::string_view ToString(OptimizerStatus status);
 
+/// Whether a candidate replaces the current design: feasible and lower effort once feasible, fewer
+/// violations (or feasible) before. A candidate that could not be evaluated, or has a constraint
+/// that cannot be evaluated (an unknown rotor-mode constraint, counted as violated), is rejected;
+/// `note` says why (it goes into the rejected record).
+struct CandidateVerdict {
+  bool accept = false;
+  std::string note;
+};
+CandidateVerdict JudgeCandidate(const Evaluation& current, const Evaluation& candidate);
+
 /// Summary of a run so far (Ceres style).
 struct OptimizerSummary {
   OptimizerStatus status = OptimizerStatus::kRunning;

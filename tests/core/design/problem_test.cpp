@@ -1,9 +1,11 @@
+#include "core/design/problem.hpp"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "core/design/problem.hpp"
 #include "sessions/spec_file.hpp"
 
 namespace rotorhq {
@@ -109,28 +111,89 @@ TEST(Problem, UnknownChartIsAnError) {
 }
 
 TEST(StabilityConstraints, UseEachRotorModeAndSkipTheCommandModel) {
-  auto mode = [](std::string name, StateGroup g, double re, double im) {
+  auto mode = [](StateGroup g, double re, double im, std::optional<RotorGroup> rg,
+                 bool coupled = false) {
     Mode m;
-    m.name = std::move(name);
     m.group = g;
     m.eigenvalue = {re, im};
+    m.rotor_group = rg;
+    m.coupled = coupled;
+    m.group_participation[static_cast<std::size_t>(g)] = 1.0;
+    m.name = rg ? std::string(RotorGroupName(*rg)) : std::string(GroupName(g));
     return m;
   };
-  const std::vector<Mode> modes = {
-      mode("lag regressive", StateGroup::kLag, -0.3, 12), mode("lag regressive", StateGroup::kLag, -0.1, 13),
-      mode("lag progressive", StateGroup::kLag, -0.5, 76), mode("flap collective", StateGroup::kFlap, -20, 40),
-      mode("roll", StateGroup::kRigidBody, -0.4, 0), mode("FCS yaw command", StateGroup::kFcs, 0.0, 0)};
+  ModeSet set;
+  set.modes = {mode(StateGroup::kLag, -0.3, 12, RotorGroup::kLagRegressive),
+               mode(StateGroup::kLag, -0.1, 13, RotorGroup::kLagRegressive, true),
+               mode(StateGroup::kLag, -0.5, 76, RotorGroup::kLagProgressive),
+               mode(StateGroup::kFlap, -20, 40, RotorGroup::kFlapCollective),
+               mode(StateGroup::kRigidBody, -0.4, 0, std::nullopt),
+               mode(StateGroup::kFcs, 0.0, 0, std::nullopt)};
+  for (RotorGroup g : AllRotorGroups()) {
+    set.rotor[static_cast<std::size_t>(g)].group = g;
+    set.rotor[static_cast<std::size_t>(g)].reason = "no mode of its own carries 20 % of the states";
+  }
+  auto own = [&](RotorGroup g, int k) {
+    auto& id = set.rotor[static_cast<std::size_t>(g)];
+    id.identified = true;
+    id.mode = k;
+    id.reason.clear();
+  };
+  own(RotorGroup::kLagRegressive, 0);
+  set.rotor[static_cast<std::size_t>(RotorGroup::kLagRegressive)].coupled_modes = {1};
+  own(RotorGroup::kLagProgressive, 2);
+  own(RotorGroup::kFlapCollective, 3);
   ConstraintSettings s;
   s.rotor_stability_margin_per_s = 0.05;
-  const auto c = StabilityConstraints(modes, s);
+  const auto c = StabilityConstraints(set, s);
   ASSERT_EQ(c.size(), 9u);
-  EXPECT_NEAR(c[kLagRegressiveStability - kFlapCollectiveStability].value, -0.05, 1e-12);  // worst of the two
-  EXPECT_NEAR(c[kLagProgressiveStability - kFlapCollectiveStability].value, -0.45, 1e-12);
-  // Not identified: the least stable mode of the group stands in.
-  EXPECT_NEAR(c[kLagCollectiveStability - kFlapCollectiveStability].value, -0.05, 1e-12);
-  EXPECT_NE(c[kLagCollectiveStability - kFlapCollectiveStability].detail.find("not identified"), std::string::npos);
-  // Closed loop: the roll mode, not the exact zero of the heading command model.
+  auto at = [&](int k) { return c[static_cast<std::size_t>(k - kFlapCollectiveStability)]; };
+  // The least stable of the group's own and coupled modes.
+  EXPECT_NEAR(at(kLagRegressiveStability).value, -0.05, 1e-12);
+  EXPECT_NE(at(kLagRegressiveStability).detail.find("coupled mode"), std::string::npos);
+  EXPECT_NEAR(at(kLagProgressiveStability).value, -0.45, 1e-12);
+  EXPECT_TRUE(at(kLagProgressiveStability).known && at(kLagProgressiveStability).feasible);
+  // Not identified: unknown, never feasible, with the reason; the value is only a best guess.
+  const ConstraintValue& lc = at(kLagCollectiveStability);
+  EXPECT_FALSE(lc.known);
+  EXPECT_FALSE(lc.feasible);
+  EXPECT_NE(lc.detail.find("unknown"), std::string::npos);
+  EXPECT_NE(lc.detail.find("20 %"), std::string::npos);
+  EXPECT_TRUE(std::isfinite(lc.value));
+  // Closed loop: the roll mode, not the exact zero of the heading command model nor a rotor mode.
   EXPECT_NEAR(c.back().value, -0.4, 1e-12);
+  EXPECT_TRUE(c.back().known);
+}
+
+// The published anomaly design: every rotor constraint known, none the old -1 placeholder, eight
+// distinct eigenvalues, and the design's feasibility counted from all thirteen.
+TEST(StabilityConstraints, PublishedAnomalyDesignIsIdentified) {
+  Design d;
+  d.values = {-0.026655645355465912, 0.3559865057271467, 1.0,
+              -0.1808241212592549,   4.1371875597819985, 5.427079721081211,
+              52268.18249945107,     74225.2426821974,   0.5152175478111124};
+  const Evaluation ev = Evaluate(DefaultProblem(), d);
+  ASSERT_TRUE(ev.ok()) << ev.message;
+  EXPECT_EQ(ev.unknown_constraints, 0);
+  std::vector<double> values;
+  for (int k = kFlapCollectiveStability; k < kClosedLoopStability; ++k) {
+    const ConstraintValue& c = ev.constraints[static_cast<std::size_t>(k)];
+    EXPECT_TRUE(c.known) << c.name << ": " << c.detail;
+    EXPECT_NE(c.value, -1.0) << c.name;
+    EXPECT_LT(c.value, 0.0) << c.name;
+    EXPECT_EQ(c.detail.find("no rotor mode"), std::string::npos) << c.detail;
+    values.push_back(c.value);
+  }
+  std::sort(values.begin(), values.end());
+  EXPECT_EQ(std::adjacent_find(values.begin(), values.end()), values.end());
+  for (const Mode& m : ev.closed_loop_modes.modes) {
+    for (double p : m.group_participation) EXPECT_TRUE(std::isfinite(p)) << m.name;
+  }
+  EXPECT_EQ(
+      ev.closed_loop_modes
+          .modes[static_cast<std::size_t>(ev.closed_loop_modes[RotorGroup::kFlapRegressive].mode)]
+          .name,
+      "flap regressive");
 }
 
 }  // namespace

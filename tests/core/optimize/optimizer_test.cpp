@@ -32,6 +32,37 @@ TEST(OptimizerSettings, NamesRoundTripAndBadValuesAreRejected) {
   EXPECT_THROW(Optimizer(DefaultProblem(), outside, OptimizerSettings{}), std::invalid_argument);
 }
 
+// A candidate with a constraint that cannot be evaluated (an unidentified rotor mode) counts as
+// violated: rejected in either phase, however good the rest of it looks, and the note names the
+// constraint and why.
+TEST(Optimizer, CandidatesWithUnknownConstraintsAreRejected) {
+  Evaluation cur;
+  cur.feasible = true;
+  cur.control_effort = 10.0;
+  cur.constraints.resize(kNumConstraints);
+  Evaluation next = cur;
+  next.control_effort = 5.0;  // better effort, all other constraints satisfied
+  EXPECT_TRUE(JudgeCandidate(cur, next).accept);
+  ConstraintValue& lr = next.constraints[kLagRegressiveStability];
+  lr.name = "lag regressive stability";
+  lr.known = false;
+  lr.value = -0.2;  // a best guess that looks satisfied
+  lr.detail =
+      "unknown: the lag regressive mode is not identified: no mode of its own carries 20 % of the "
+      "lag cyclic states";
+  next.unknown_constraints = 1;
+  next.feasible = false;
+  for (bool feasible_phase : {true, false}) {
+    cur.feasible = feasible_phase;
+    cur.violation = feasible_phase ? 0.0 : 3.0;
+    const CandidateVerdict v = JudgeCandidate(cur, next);
+    EXPECT_FALSE(v.accept);
+    EXPECT_NE(v.note.find("counted as violated"), std::string::npos) << v.note;
+    EXPECT_NE(v.note.find("lag regressive stability"), std::string::npos) << v.note;
+    EXPECT_NE(v.note.find("20 %"), std::string::npos) << v.note;
+  }
+}
+
 // The default problem with three-pole gradients: a large reduction, a feasible end, and once feasible the
 // accepted designs stay feasible (the optimizer checks every candidate with the full model).
 TEST(Optimizer, ThreePoleRunReducesTheEffortAndStaysFeasible) {
