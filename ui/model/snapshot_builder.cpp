@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "core/model/controls.hpp"
@@ -117,8 +118,9 @@ std::vector<ConstraintRow> ConstraintRows(const Problem& problem, const Evaluati
     ConstraintRow r;
     r.name = c.name;
     r.short_name = i < kShortNames.size() ? kShortNames[i] : c.name;
-    r.g = c.value;
-    r.state = Classify(c.value, c.feasible);
+    // An unknown constraint (a rotor mode that cannot be identified) has no g to show.
+    r.g = c.known ? c.value : std::numeric_limits<double>::quiet_NaN();
+    r.state = Classify(r.g, c.feasible);
     r.level = c.level;
     r.detail = c.detail;
     const int idx = static_cast<int>(i);
@@ -151,7 +153,8 @@ std::vector<ConstraintRow> ConstraintRows(const Problem& problem, const Evaluati
       const double margin = kind == ConstraintKind::kRotorStability
                                 ? problem.settings.constraints.rotor_stability_margin_per_s
                                 : problem.settings.constraints.closed_loop_margin_per_s;
-      r.value_text = fmt::format("Re λ {} 1/s", FormatFixed(c.value - margin, 3));
+      r.value_text =
+          c.known ? fmt::format("Re λ {} 1/s", FormatFixed(c.value - margin, 3)) : "unknown";
     }
     rows.push_back(std::move(r));
   }

@@ -48,6 +48,8 @@ IterationRecord RecordOf(const Evaluation& ev, int k, const OptimizerSettings& s
   r.gradient_method = GradientMethodLabel(settings);
   r.wall_time_s = ev.seconds;
   r.note = "evaluated in the workbench";
+  if (ev.unknown_constraints > 0)
+    r.note += "; constraints that cannot be evaluated: " + UnknownConstraintsText(ev);
   return r;
 }
 

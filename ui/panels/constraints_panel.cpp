@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "ui/panels/panels.hpp"
@@ -62,10 +64,12 @@ void DrawConstraintsPanel(const Snapshot& s, CellView view, Frame frame) {
   if (room < n && room > 0) {
     const int keep = room - 1;  // one line says how many are hidden
     std::vector<int> order = shown;
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return s.constraints[static_cast<std::size_t>(a)].g >
-             s.constraints[static_cast<std::size_t>(b)].g;
-    });
+    // Unknown constraints first (their g is NaN), then the nearest to violation.
+    auto rank = [&](int i) {
+      const double g = s.constraints[static_cast<std::size_t>(i)].g;
+      return std::isnan(g) ? std::numeric_limits<double>::infinity() : g;
+    };
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return rank(a) > rank(b); });
     order.resize(static_cast<std::size_t>(std::max(0, keep)));
     std::sort(order.begin(), order.end());
     hidden = n - static_cast<int>(order.size());
