@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/analysis/linearize.hpp"
+#include "core/analysis/modes.hpp"
 #include "core/analysis/simulate.hpp"
 #include "core/analysis/trim.hpp"
 #include "core/model/helicopter.hpp"
@@ -44,6 +45,19 @@ void BM_Linearize(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(Linearize(s.m, s.trim));
 }
 BENCHMARK(BM_Linearize)->Unit(benchmark::kMillisecond);
+
+// Eigen-decomposition of the 34-state closed loop and identification of the rotor groups, on its
+// own and with continuation from the same design's modes (as every perturbed linearization of a
+// gradient).
+void BM_ClosedLoopModes(benchmark::State& state) {
+  const auto& s = S();
+  const ModeSet ref = ComputeModes(s.lin.closed_loop, s.m.omega_rad_s);
+  ModeOptions o;
+  if (state.range(0)) o.reference = &ref;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(ComputeModes(s.lin.closed_loop, s.m.omega_rad_s, o));
+}
+BENCHMARK(BM_ClosedLoopModes)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_RollStep6s(benchmark::State& state) {
   const auto& s = S();
