@@ -15,7 +15,27 @@ option(ROTORHQ_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ROTORHQ_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# rotorhq_require_links(VAR FLAGS SOURCE MESSAGE): fails the configure with MESSAGE unless SOURCE compiles
+# and links with FLAGS, so that a missing compiler runtime shows here and not at the end of a long build.
+# A failed result is not cached: after installing the missing package, configuring again re-checks.
+include(CheckCXXSourceCompiles)
+function(rotorhq_require_links var flags source message)
+  if(NOT ${var})
+    unset(${var} CACHE)
+  endif()
+  set(CMAKE_REQUIRED_FLAGS "${flags}")
+  set(CMAKE_REQUIRED_LINK_OPTIONS "${flags}")
+  set(CMAKE_REQUIRED_QUIET ON)
+  check_cxx_source_compiles("${source}" ${var})
+  if(NOT ${var})
+    message(FATAL_ERROR "${message}")
+  endif()
+endfunction()
+
 if(ROTORHQ_SANITIZE)
+  rotorhq_require_links(ROTORHQ_SANITIZERS_LINK "-fsanitize=address,undefined" "int main() { return 0; }"
+    "ROTORHQ_SANITIZE=ON: ${CMAKE_CXX_COMPILER} cannot link a program with -fsanitize=address,undefined \
+(gcc needs libasan8 and libubsan1, which build-essential brings; clang needs libclang-rt-14-dev)")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()

@@ -4,6 +4,12 @@
 # The code under test (rotorhq_sessions) and the target get libFuzzer's coverage instrumentation and
 # ASan + UBSan (any report aborts the run). rotorhq_core is built plainly: the parser only reaches its
 # validators, and leaving the Eigen-heavy model uninstrumented keeps this build quick.
+rotorhq_require_links(ROTORHQ_LIBFUZZER_LINKS "-fsanitize=fuzzer,address,undefined"
+  "#include <cstddef>
+#include <cstdint>
+extern \"C\" int LLVMFuzzerTestOneInput(const std::uint8_t*, std::size_t) { return 0; }"
+  "ROTORHQ_FUZZ=ON: ${CMAKE_CXX_COMPILER} cannot link a libFuzzer target with ASan + UBSan \
+(Debian: install libclang-rt-14-dev)")
 set(ROTORHQ_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                        -fno-omit-frame-pointer)
 target_compile_options(rotorhq_sessions PRIVATE ${ROTORHQ_FUZZ_FLAGS})
