@@ -50,35 +50,59 @@ format_duration() {
   if [ "$s" -ge 60 ]; then printf '%d min %02d s' $((s / 60)) $((s % 60)); else printf '%d s' "$s"; fi
 }
 
-# Phases: `phase NAME` ends the previous phase (printing its duration) and starts NAME; `end_phase` ends
-# the current one; `print_phase_summary` lists every phase with its duration and the total. When the
+LOG_DIR=${ROTORHQ_LOG_DIR:-$BUILD/ci-logs}
+mkdir -p "$LOG_DIR"
+
+# Sets CPU_SECONDS to the CPU time (user + system, whole seconds) of all the child processes that have
+# finished so far: a phase's share shows how long it takes on an idle machine (about half of it on 2
+# cores for the parallel builds) when its wall-clock time is stretched by other load. Call it directly,
+# not in $(...): `times` must run in this shell, not in a subshell (whose children are not these).
+CPU_SECONDS=0
+update_cpu_seconds() {
+  times >"$LOG_DIR/.times"
+  CPU_SECONDS=$(awk 'function sec(t) { split(t, a, "m"); return a[1] * 60 + a[2] }
+    NR == 2 { printf "%d\n", sec($1) + sec($2) }' "$LOG_DIR/.times")
+}
+
+# Phases: `phase NAME` ends the previous phase (printing its duration and CPU time) and starts NAME;
+# `end_phase` ends the current one; `print_phase_summary` lists every phase and the total. When the
 # script exits non-zero, the EXIT trap names the phase that failed and prints the summary.
 PHASE_NAMES=()
 PHASE_SECONDS=()
+PHASE_CPU=()
 CURRENT_PHASE=""
 PHASE_START=0
+PHASE_CPU_START=0
 SCRIPT_START=$(date +%s)
 phase() {
   end_phase
   CURRENT_PHASE=$1
   PHASE_START=$(date +%s)
+  update_cpu_seconds
+  PHASE_CPU_START=$CPU_SECONDS
   echo "== $CURRENT_PHASE" >&2
 }
 end_phase() {
   [ -n "$CURRENT_PHASE" ] || return 0
   local seconds=$(($(date +%s) - PHASE_START))
+  update_cpu_seconds
+  local cpu=$((CPU_SECONDS - PHASE_CPU_START))
   PHASE_NAMES+=("$CURRENT_PHASE")
   PHASE_SECONDS+=("$seconds")
-  echo "-- $CURRENT_PHASE: $(format_duration "$seconds")" >&2
+  PHASE_CPU+=("$cpu")
+  echo "-- $CURRENT_PHASE: $(format_duration "$seconds") (CPU time $(format_duration "$cpu"))" >&2
   CURRENT_PHASE=""
 }
 print_phase_summary() {
-  local i
-  echo "== phase durations" >&2
+  local i cpu=0
+  echo "== phase durations (wall clock, CPU time)" >&2
   for i in "${!PHASE_NAMES[@]}"; do
-    printf '   %-46s %s\n' "${PHASE_NAMES[$i]}" "$(format_duration "${PHASE_SECONDS[$i]}")" >&2
+    printf '   %-62s %12s %12s\n' "${PHASE_NAMES[$i]}" "$(format_duration "${PHASE_SECONDS[$i]}")" \
+      "$(format_duration "${PHASE_CPU[$i]}")" >&2
+    cpu=$((cpu + PHASE_CPU[i]))
   done
-  printf '   %-46s %s\n' "total" "$(format_duration $(($(date +%s) - SCRIPT_START)))" >&2
+  printf '   %-62s %12s %12s\n' "total" "$(format_duration $(($(date +%s) - SCRIPT_START)))" \
+    "$(format_duration "$cpu")" >&2
 }
 CLEANUP_COMMANDS=()
 on_exit() {
@@ -96,12 +120,9 @@ trap on_exit EXIT
 trap 'exit 130' INT
 trap 'exit 143' TERM
 
-LOG_DIR=${ROTORHQ_LOG_DIR:-$BUILD/ci-logs}
-mkdir -p "$LOG_DIR"
-
 # Shows progress read line by line from stdin as one line: rewritten in place when stderr is a
 # terminal, otherwise printed each time the percentage passes a multiple of 10 (counted again for
-# each stage). Input lines are PERCENT, STAGE and TEXT separated by $SEP; an empty PERCENT prints TEXT
+# each stage, and when the percentage starts again). Input lines are PERCENT, STAGE and TEXT separated by $SEP; an empty PERCENT prints TEXT
 # on a line of its own.
 SEP=$'\x1f'
 
@@ -115,7 +136,7 @@ show_progress() {
       echo "$text" >&2
       continue
     fi
-    if [ "$stage" != "$last_stage" ]; then
+    if [ "$stage" != "$last_stage" ] || [ "$pct" -lt "$last" ]; then
       last=-10
       last_stage=$stage
     fi

@@ -21,6 +21,10 @@ if(TARGET rotorhq_cli_tests)
   target_sources(rotorhq_cli_tests PRIVATE "${PROJECT_SOURCE_DIR}/src/svg.cpp")
 endif()
 
+# The unit-test executables of the libraries, as one target (what the sanitizer build of .ci/test builds).
+add_custom_target(rotorhq_unit_tests)
+add_dependencies(rotorhq_unit_tests rotorhq_core_tests rotorhq_sessions_tests rotorhq_ui_tests)
+
 # End-to-end checks drive the real binary (scripts under tests/e2e).
 file(GLOB _e2e CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.sh")
 foreach(script ${_e2e})

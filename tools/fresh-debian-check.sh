@@ -81,6 +81,7 @@ home=/home/$user
 [ "$as_root" = 0 ] || home=/root
 sock=rotorhq-fresh-check-$$
 script_start=$(date +%s)
+load_at_start=$(cut -d' ' -f1-3 /proc/loadavg)
 
 stamp() { local s=$(($(date +%s) - script_start)); printf '%02d:%02d:%02d' $((s / 3600)) $((s / 60 % 60)) $((s % 60)); }
 say() { echo "[fresh-check $(stamp)] $*"; }
@@ -169,6 +170,7 @@ say "repository $repo, commit $commit ($(git -C "$repo" log -1 --format=%s "$com
 if [ -n "$(git -C "$repo" status --porcelain --untracked-files=no 2>/dev/null)" ] && [ "$rev" = HEAD ]; then
   say "note: the work tree has uncommitted changes; they are not part of the check (only $commit is)"
 fi
+say "$(nproc) cores, load average $load_at_start (1, 5, 15 min)"
 say "root $root, logs $logs, mirror $mirror, quick start as $([ "$as_root" = 1 ] && echo root || echo "user $user with sudo")"
 
 # 1. A minimal Debian 12 root: minbase, plus git and sudo.
@@ -219,8 +221,8 @@ say "packages installed in the bare root: $(chroot "$root" dpkg-query -W -f='.\n
 quote_results() {
   local log=$1
   sed -n '/^== phase durations/,$p' "$log" | grep -E '^== |^   ' | sed 's/^/    /' || true
-  grep -E 'tests passed|tests failed out of|Total Test time' "$log" | sed 's/^/    ctest: /' || true
-  grep -E '^rotorhq_[a-z]+_tests:|\[==========\]|\[  PASSED  \]|\[  FAILED  \]' "$log" | sed 's/^/    asan: /' || true
+  grep -E 'tests passed, |tests failed out of|Total Test time' "$log" | sed 's/^/    ctest: /' || true
+  grep -E '^rotorhq_[a-z]+_tests, shard|\[==========\]|\[  PASSED  \]|\[  FAILED  \]' "$log" | sed 's/^/    asan: /' || true
   grep -E '^stat::|Done [0-9]+ runs|^INFO: seed corpus|==[0-9]+==ERROR' "$log" | sed 's/^/    fuzz: /' || true
 }
 
@@ -245,7 +247,7 @@ EOF
   t=$(date +%s)
   say "bash .ci/start in tmux (120x36), waiting for the workbench's first screen"
   tmux -L "$sock" -f "$logs/tmux.conf" new-session -d -x 120 -y 36 -s check \
-    "$(in_root_command bash -c "'cd ~/rotorhq && exec bash .ci/start'")"
+    "$(in_root_command bash -c "'cd ~/rotorhq && bash .ci/start; echo \"[.ci/start exited with status \$?]\"'")"
   capture() { tmux -L "$sock" capture-pane -p -t check 2>/dev/null || true; }
   dead() { [ "$(tmux -L "$sock" display-message -p -t check '#{pane_dead}' 2>/dev/null)" = 1 ]; }
   first_screen=""
@@ -278,18 +280,18 @@ EOF
     for _ in $(seq 1 40); do dead && break; sleep 0.5; done
   fi
   tmux -L "$sock" capture-pane -p -J -S - -E - -t check >"$logs/start.txt" 2>/dev/null || true
-  start_status=$(tmux -L "$sock" display-message -p -t check '#{pane_dead}:#{pane_dead_status}' 2>/dev/null || echo "?:?")
+  start_status=$(grep -o 'exited with status [0-9]*' "$logs/start.txt" | tail -n 1 | grep -o '[0-9]*$' || true)
   tmux -L "$sock" kill-server >/dev/null 2>&1 || true
   grep -E '^== |^-- |^rotorhq: (installing|installed|ready|built|configured)' "$logs/start.txt" | sed 's/^/    /' || true
   if [ -z "$first_screen" ]; then
     tail -n 30 "$logs/start.txt" | sed 's/^/    | /'
-    fail ".ci/start did not show the workbench (pane dead:status $start_status; log: $logs/start.txt)"
+    fail ".ci/start did not show the workbench (exit status '${start_status:-none: still running}'; log: $logs/start.txt)"
   fi
   record "bash .ci/start: to the first screen" "$first_screen"
   [ -z "$ready" ] || record "bash .ci/start: to the first evaluation (ready)" "$ready"
   [ -n "$ready" ] || { say "FAIL: the workbench never showed 'ready' (screen: $logs/first-screen.txt)"; result=1; }
-  if [ "$start_status" != "1:0" ]; then
-    say "FAIL: the workbench did not quit cleanly with q (pane dead:status $start_status)"
+  if [ "$start_status" != 0 ]; then
+    say "FAIL: the workbench did not quit cleanly with q (exit status '${start_status:-none: still running}')"
     result=1
   fi
   sed -n '1p;$p' "$logs/ready-screen.txt" 2>/dev/null | sed 's/^/    screen: /' || true
@@ -307,7 +309,7 @@ EOF
   [ "$rc" = 0 ] || { say "FAIL: .ci/test exited with $rc"; result=1; }
 fi
 
-say "summary (commit $commit):"
+say "summary (commit $commit; load average now $(cut -d' ' -f1-3 /proc/loadavg), at the start $load_at_start):"
 for p in "${PHASES[@]}"; do echo "    $p"; done
 echo "    $(printf '%-44s %s' total "$(format_duration $(($(date +%s) - script_start)))")"
 if [ "$result" = 0 ]; then say "PASS"; else say "FAIL"; fi

@@ -2,8 +2,8 @@
 #   CC=clang CXX=clang++ cmake -S . -B build-fuzz -DROTORHQ_FUZZ=ON -DROTORHQ_BUILD_TESTS=OFF
 #   cmake --build build-fuzz --target rotorhq_session_fuzzer
 # The code under test (rotorhq_sessions) and the target get libFuzzer's coverage instrumentation and
-# ASan + UBSan (any report aborts the run). rotorhq_core is built plainly: the parser only reaches its
-# validators, and leaving the Eigen-heavy model uninstrumented keeps this build quick.
+# ASan + UBSan (any report aborts the run). rotorhq_core is built plainly and unoptimized: the parser only
+# reaches its validators, and leaving the Eigen-heavy model uninstrumented at -O0 keeps this build quick.
 rotorhq_require_links(ROTORHQ_LIBFUZZER_LINKS "-fsanitize=fuzzer,address,undefined"
   "#include <cstddef>
 #include <cstdint>
@@ -13,6 +13,7 @@ extern \"C\" int LLVMFuzzerTestOneInput(const std::uint8_t*, std::size_t) { retu
 set(ROTORHQ_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                        -fno-omit-frame-pointer)
 target_compile_options(rotorhq_sessions PRIVATE ${ROTORHQ_FUZZ_FLAGS})
+target_compile_options(rotorhq_core PRIVATE -O0)
 
 add_executable(rotorhq_session_fuzzer session_parser_fuzzer.cpp)
 target_compile_options(rotorhq_session_fuzzer PRIVATE ${ROTORHQ_FUZZ_FLAGS})
