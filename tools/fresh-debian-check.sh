@@ -106,13 +106,22 @@ processes_in_root() {
   done
 }
 cleanup_done=0
+debootstrap_pid=""
 cleanup() {
   local rc=$?
   [ "$cleanup_done" = 0 ] || return 0
   cleanup_done=1
   trap '' INT TERM HUP
   set +e
+  [ "$rc" = 0 ] || say "cleaning up (exit status $rc)"
   tmux -L "$sock" kill-server >/dev/null 2>&1
+  if [ -n "$debootstrap_pid" ] && kill -0 -- "-$debootstrap_pid" 2>/dev/null; then
+    say "stopping debootstrap (process group $debootstrap_pid)"
+    kill -TERM -- "-$debootstrap_pid" 2>/dev/null
+    for _ in 1 2 3 4 5; do kill -0 -- "-$debootstrap_pid" 2>/dev/null || break; sleep 1; done
+    kill -KILL -- "-$debootstrap_pid" 2>/dev/null
+    wait "$debootstrap_pid" 2>/dev/null
+  fi
   local pids=()
   mapfile -t pids < <(processes_in_root)
   if [ ${#pids[@]} -gt 0 ]; then
@@ -176,10 +185,25 @@ say "root $root, logs $logs, mirror $mirror, quick start as $([ "$as_root" = 1 ]
 # 1. A minimal Debian 12 root: minbase, plus git and sudo.
 t=$(date +%s)
 say "debootstrap --variant=minbase --include=git,sudo bookworm (log: $logs/debootstrap.log)"
-if ! debootstrap --variant=minbase --include=git,sudo bookworm "$root" "$mirror" >"$logs/debootstrap.log" 2>&1; then
+# In the background, to show its progress once a minute; in a process group of its own, which the cleanup
+# stops as a whole (a background job of a script ignores SIGINT, and debootstrap finishes its current
+# step before it obeys SIGTERM).
+setsid debootstrap --variant=minbase --include=git,sudo bookworm "$root" "$mirror" >"$logs/debootstrap.log" 2>&1 &
+debootstrap_pid=$!
+last_note=$(date +%s)
+while kill -0 "$debootstrap_pid" 2>/dev/null; do
+  sleep 1
+  if [ $(($(date +%s) - last_note)) -ge 60 ]; then
+    last_note=$(date +%s)
+    say "  debootstrap: $(tail -n 1 "$logs/debootstrap.log" | cut -c1-100)"
+  fi
+done
+if ! wait "$debootstrap_pid"; then
+  debootstrap_pid=""
   tail -n 20 "$logs/debootstrap.log"
   fail "debootstrap failed (log: $logs/debootstrap.log)"
 fi
+debootstrap_pid=""
 record "debootstrap (minbase + git, sudo)" $(($(date +%s) - t))
 
 # 2. The machine's setup: the usual Debian 12 sources, a user with sudo, the mounts, the clone.
