@@ -67,11 +67,11 @@ static_assert(
     sizeof(ProblemSettings) ==
         sizeof(ManeuverSettings) + sizeof(ObjectiveSettings) + sizeof(ConstraintSettings),
     "ProblemSettings changed: update the problem reader and writer in sessions/session.cpp");
-// Four enums and max_iterations; use_move_limits padded to 4; four doubles; frozen padded to 16. The
-// fourth enum (fit_weighting) went into padding, so this size did not change when it was added: the
+// Five enums and max_iterations; use_move_limits padded to 8; four doubles; frozen padded to 16. The
+// fourth enum (fit_weighting) went into padding, so the size did not change when it was added: the
 // size is a hint, the round-trip test's list of mutators (tests/sessions/session_random.hpp) the check.
 static_assert(sizeof(OptimizerSettings) ==
-                  5 * sizeof(int) + sizeof(int) + 4 * sizeof(double) + 16,
+                  6 * sizeof(int) + 2 * sizeof(int) + 4 * sizeof(double) + 16,
               "OptimizerSettings changed: update kOptimizerFields in sessions/session.cpp and the "
               "session tests");
 static_assert(
@@ -183,6 +183,7 @@ const std::array<std::string_view, 4> kOptimizerExtraKeys = {"algorithm", "roll_
                                                              "pitch_quickness_gradient", "frozen"};
 // Optional (sessions written before it existed use the default).
 constexpr std::string_view kFitWeightingKey = "fit_weighting";
+constexpr std::string_view kEffortGradientKey = "effort_gradient";
 const std::array<std::string_view, 5> kAircraftGroups = {"rotor", "tail_rotor", "fuselage", "fcs",
                                                          "environment"};
 
@@ -604,7 +605,7 @@ GradientMethod ReadGradientMethod(const Reader& r, const Pointer& p) {
 OptimizerSettings ReadOptimizer(const Reader& r, const Pointer& p) {
   std::vector<std::string_view> keys = KeysOf(kOptimizerFields);
   keys.insert(keys.end(), kOptimizerExtraKeys.begin(), kOptimizerExtraKeys.end());
-  r.Object(p, keys, {kFitWeightingKey});
+  r.Object(p, keys, {kFitWeightingKey, kEffortGradientKey});
   OptimizerSettings s;
   const std::string algorithm = r.String(p / "algorithm");
   if (const auto a = ParseAlgorithm(algorithm)) {
@@ -623,6 +624,17 @@ OptimizerSettings ReadOptimizer(const Reader& r, const Pointer& p) {
       s.fit_weighting = *w;
     } else {
       r.Fail(wp, fmt::format("unknown fit weighting \"{}\" (expected one of: {})", name, FitWeightingChoices()));
+    }
+  }
+  // Optional: files written before the setting existed get the default, the nonlinear effort gradient.
+  if (r.At(p).contains(kEffortGradientKey)) {
+    const Pointer ep = p / std::string(kEffortGradientKey);
+    const std::string name = r.String(ep);
+    if (const auto e = ParseEffortGradient(name)) {
+      s.effort_gradient = *e;
+    } else {
+      r.Fail(ep, fmt::format("unknown effort gradient \"{}\" (expected one of: nonlinear, linearized)",
+                             name));
     }
   }
   ReadFields(r, p, s, kOptimizerFields);
@@ -897,6 +909,7 @@ OrderedJson OptimizerToJson(const OptimizerSettings& o) {
   opt["roll_quickness_gradient"] = ToString(o.roll_quickness_gradient);
   opt["pitch_quickness_gradient"] = ToString(o.pitch_quickness_gradient);
   opt[std::string(kFitWeightingKey)] = ToString(o.fit_weighting);
+  opt[std::string(kEffortGradientKey)] = ToString(o.effort_gradient);
   const OrderedJson numbers = FieldsToJson(o, kOptimizerFields);
   for (const auto& item : numbers.items()) opt[item.key()] = item.value();
   OrderedJson frozen = OrderedJson::array();
@@ -1054,7 +1067,8 @@ bool operator==(const Session& a, const Session& b) {
   const bool same_optimizer = o.algorithm == q.algorithm &&
                               o.roll_quickness_gradient == q.roll_quickness_gradient &&
                               o.pitch_quickness_gradient == q.pitch_quickness_gradient &&
-                              o.fit_weighting == q.fit_weighting && o.frozen == q.frozen && SameFields(o, q, kOptimizerFields);
+                              o.fit_weighting == q.fit_weighting &&
+                              o.effort_gradient == q.effort_gradient && o.frozen == q.frozen && SameFields(o, q, kOptimizerFields);
   return a.name == b.name && same_aircraft && same_design(a.design, b.design) &&
          same_design(a.initial_design, b.initial_design) && a.links == b.links &&
          a.spec_file == b.spec_file && same_problem && same_optimizer && a.notes == b.notes &&

@@ -17,6 +17,7 @@
 ///     "problem": {"maneuvers": {...}, "objective": {...}, "constraints": {...}},
 ///     "optimizer": {"algorithm": "slsqp", "roll_quickness_gradient": "tf3", ...,
 ///                   "fit_weighting": "per-point",  // optional (older files): per-point
+///                   "effort_gradient": "nonlinear",  // optional (older files): nonlinear
 ///                   "frozen": ["k_beta"]},
 ///     "history": [{"k": 0, "kind": "iteration", ..., "design": {...},
 ///                  "control_effort_deg2_s": ...}],

@@ -65,9 +65,13 @@ Json OptimizationToJson(const Optimizer& opt) {
   j["function_evaluations"] = s.function_evaluations;
   j["gradient_evaluations"] = s.gradient_evaluations;
   j["wall_time_s"] = s.wall_time_s;
+  j["gradient_wall_time_s"] = s.gradient_wall_s;
+  j["gradient_cpu_time_s"] = s.gradient_cpu_s;
+  j["quickness_gradient_cpu_time_s"] = s.quickness_gradient_cpu_s;
   j["algorithm"] = std::string(ToString(opt.settings().algorithm));
   j["gradients"] = std::string(ToString(opt.settings().roll_quickness_gradient));
   j["fit_weighting"] = std::string(ToString(opt.settings().fit_weighting));
+  j["effort_gradient"] = std::string(ToString(opt.settings().effort_gradient));
   j["final_design"] = DesignToJson(opt.current().design);
   return j;
 }
@@ -78,6 +82,7 @@ namespace {
 struct OptimizeOptions {
   std::optional<std::string> gradients;
   std::optional<std::string> fit_weighting;
+  std::optional<std::string> effort_gradient;
   std::optional<std::string> algorithm;
   std::optional<int> max_iterations;
   std::optional<double> move_limit;
@@ -94,6 +99,14 @@ OptimizerSettings SettingsFor(const sessions::Session& session, const OptimizeOp
   OptimizerSettings s = session.optimizer;
   if (o.gradients) s.roll_quickness_gradient = s.pitch_quickness_gradient = ParseMethodOrThrow(*o.gradients);
   if (o.fit_weighting) s.fit_weighting = ParseFitWeightingOrThrow(*o.fit_weighting);
+  if (o.effort_gradient) {
+    const auto e = ParseEffortGradient(*o.effort_gradient);
+    if (!e) {
+      throw UsageError(fmt::format("unknown --effort-gradient '{}'; use nonlinear or linearized.",
+                                   *o.effort_gradient));
+    }
+    s.effort_gradient = *e;
+  }
   if (o.algorithm) {
     const auto alg = ParseAlgorithm(*o.algorithm);
     if (!alg) throw UsageError(fmt::format("unknown algorithm '{}'; use slsqp, ccsa or cobyla.", *o.algorithm));
@@ -194,9 +207,10 @@ int RunOptimize(const OptimizeOptions& o, const ProblemOptions& po) {
   });
   if (!o.json && !o.quiet) {
     const bool fit = UsesTransferFunctionFits(s);
-    fmt::print("Optimizing {} with {} subproblems and {} quickness gradients{} (move limit {}), at most {} iterations\n",
+    fmt::print("Optimizing {} with {} subproblems, {} quickness gradients{} and the {} effort gradient (move limit {}), at most {} iterations\n",
                c.label, ToString(s.algorithm), ToString(s.roll_quickness_gradient),
                fit ? fmt::format(" (fits weighted {})", ToString(s.fit_weighting)) : "",
+               ToString(s.effort_gradient),
                s.use_move_limits ? fmt::format("{:.0f} %", 100 * s.move_limit_fraction) : "off", s.max_iterations);
     if (recorder.active()) {
       fmt::print("  every iteration is journalled to {} as it is made\n", sessions::JournalPath(c.session_path));
@@ -271,6 +285,7 @@ void RegisterOptimizeCommand(CLI::App& app, Runner& selected) {
   auto* cmd = app.add_subcommand("optimize", "Optimize the design: minimise violations while infeasible, then the control effort");
   cmd->add_option("--gradients", o->gradients, "quickness gradient method: full, full-central, tf3, tf21, tf31, ss4, ss10, ss14 (default: the session's; tf3)");
   cmd->add_option("--fit-weighting", o->fit_weighting, "Eq. (7) weighting of the tf3/tf21/tf31 fits: per-point or frequency-integral (default: the session's; per-point)");
+  cmd->add_option("--effort-gradient", o->effort_gradient, "source of the control effort's gradient: nonlinear (perturbed nonlinear manoeuvres) or linearized (perturbed linearizations; cheaper, approximate) (default: the session's; nonlinear)");
   cmd->add_option("--algorithm", o->algorithm, "NLopt algorithm for the approximate subproblems: slsqp, ccsa, cobyla (default: the session's; slsqp)");
   cmd->add_option("--max-iter", o->max_iterations, "maximum number of accepted iterations (default: the session's; 40)");
   cmd->add_option("--move-limit", o->move_limit, "move limit per iteration, fraction of each variable (default: the session's; 0.4)");

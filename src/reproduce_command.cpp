@@ -73,7 +73,17 @@ struct ReproduceOptions {
   int threads = 2;
   std::string session;  ///< the case to start from (default: the built-in bo105-hover)
   std::optional<std::string> fit_weighting;  ///< of the tf fits (default: the session's)
+  std::optional<std::string> effort_gradient;  ///< of the optimizations (default: the session's)
 };
+
+EffortGradient ParseEffortGradientOrThrow(const std::string& name) {
+  const auto e = ParseEffortGradient(name);
+  if (!e) {
+    throw UsageError(
+        fmt::format("unknown --effort-gradient '{}'; use nonlinear or linearized.", name));
+  }
+  return *e;
+}
 
 // The paper's Table 1 (CPU s per gradient component, relative cost with full = 100).
 struct PaperTable1Row {
@@ -216,12 +226,16 @@ class Context {
         problem(std::move(p)),
         weighting(options.fit_weighting ? ParseFitWeightingOrThrow(*options.fit_weighting)
                                         : the_case.session.optimizer.fit_weighting),
+        effort_gradient(options.effort_gradient
+                            ? ParseEffortGradientOrThrow(*options.effort_gradient)
+                            : the_case.session.optimizer.effort_gradient),
         tty_(isatty(STDERR_FILENO) != 0) {}
 
   const ReproduceOptions options;
   const Case the_case;
   const Problem problem;
   const FitWeighting weighting;  ///< Eq. (7) weighting of every tf fit made here
+  const EffortGradient effort_gradient;  ///< objective gradient of every optimization run here
 
   /// The gradient options of this run's optimizations (step, floor, fit weighting, default bounds).
   GradientOptions MakeGradientOptions() const {
@@ -271,6 +285,7 @@ class Context {
     s.algorithm = Algorithm::kSlsqp;
     s.roll_quickness_gradient = s.pitch_quickness_gradient = m;
     s.fit_weighting = weighting;
+    s.effort_gradient = effort_gradient;
     s.max_iterations = options.quick ? 3 : 40;
     s.use_move_limits = true;
     s.move_limit_fraction = 0.4;
@@ -1224,8 +1239,11 @@ void Table2(Context& ctx) {
       ToString(s.algorithm), 100 * s.move_limit_fraction, s.max_iterations);
   ctx.Print(
       "  (flap and lag coupled frequencies in /rev in parentheses; the quickness gradients by the "
-      "method of the "
-      "column, every other gradient by finite differences of its own function)\n\n");
+      "method of the column, every other gradient by finite differences of its own function; the "
+      "control effort's gradient {} in every run)\n\n",
+      s.effort_gradient == EffortGradient::kNonlinear
+          ? "from the perturbed nonlinear manoeuvres"
+          : "from the perturbed linearizations");
   std::vector<std::string> header = {"quantity", "unit", "initial"};
   for (const auto* r : runs) header.push_back(std::string(ToString(r->method)) + "_final");
   for (const char* h : {"paper_initial", "paper_nonlinear_final", "paper_three_poles",
@@ -1354,6 +1372,27 @@ void Table2(Context& ctx) {
       "CPU time (s)", "", [](const OptimizationRun& r) { return fmt::format("{:.1f}", r.cpu_s); },
       "cpu_time_s");
   stat_row(
+      "gradient CPU time (s)", "",
+      [](const OptimizationRun& r) {
+        return fmt::format("{:.1f}", r.optimizer->summary().gradient_cpu_s);
+      },
+      "gradient_cpu_time_s");
+  stat_row(
+      " of which quickness", "",
+      [](const OptimizationRun& r) {
+        return fmt::format("{:.1f}", r.optimizer->summary().quickness_gradient_cpu_s);
+      },
+      "quickness_gradient_cpu_time_s");
+  stat_row(
+      "CPU s per gradient", "",
+      [](const OptimizationRun& r) {
+        const auto& sm = r.optimizer->summary();
+        return sm.gradient_evaluations > 0
+                   ? fmt::format("{:.2f}", sm.gradient_cpu_s / sm.gradient_evaluations)
+                   : std::string("-");
+      },
+      "gradient_cpu_time_per_gradient_s");
+  stat_row(
       "status", "",
       [](const OptimizationRun& r) { return std::string(ToString(r.optimizer->summary().status)); },
       "status");
@@ -1437,6 +1476,9 @@ void Table2(Context& ctx) {
         {"gradient_evaluations", sm.gradient_evaluations},
         {"wall_time_s", r->wall_s},
         {"cpu_time_s", r->cpu_s},
+        {"gradient_cpu_time_s", sm.gradient_cpu_s},
+        {"quickness_gradient_cpu_time_s", sm.quickness_gradient_cpu_s},
+        {"gradient_wall_time_s", sm.gradient_wall_s},
         {"first_feasible_k", f.first_feasible ? Json(*f.first_feasible) : Json(nullptr)},
         {"stayed_feasible", f.stayed_feasible},
         {"final_design", DesignToJson(r->optimizer->current().design)},
@@ -1446,6 +1488,7 @@ void Table2(Context& ctx) {
   ctx.results["table2"] = {{"settings",
                             {{"algorithm", std::string(ToString(s.algorithm))},
                              {"move_limit", s.move_limit_fraction},
+                             {"effort_gradient", std::string(ToString(s.effort_gradient))},
                              {"max_iterations", s.max_iterations}}},
                            {"initial_design", DesignToJson(base.design)},
                            {"initial_objective", base.objective()},
@@ -2244,6 +2287,7 @@ int RunReproduce(const ReproduceOptions& o, const ProblemOptions& po) {
   }
   if (o.threads < 1 || o.threads > 16) throw UsageError("--threads must be between 1 and 16.");
   if (o.fit_weighting) ParseFitWeightingOrThrow(*o.fit_weighting);
+  if (o.effort_gradient) ParseEffortGradientOrThrow(*o.effort_gradient);
   if (o.out.empty()) throw UsageError("--out needs a folder name.");
   // Always in the order of `all`, so that shared optimization runs are made once and in full first.
   std::vector<std::string_view> todo;
@@ -2332,6 +2376,9 @@ void RegisterReproduceCommand(CLI::App& app, Runner& selected) {
                   "Eq. (7) weighting of the tf3/tf21/tf31 fits: per-point or frequency-integral (default: the "
                   "session's; per-point); fig2 also shows the other one")
       ->capture_default_str();
+  cmd->add_option("--effort-gradient", o->effort_gradient,
+                  "source of the control effort's gradient in every optimization (table2, figs 4-6): "
+                  "nonlinear or linearized (default: the session's; nonlinear)");
   cmd->add_option("--threads", o->threads,
                   "worker threads for independent evaluations and optimization runs")
       ->capture_default_str();

@@ -95,10 +95,11 @@ void PrintSummary(const std::string& path, const sessions::LoadedSession& loaded
       c.pitch_bandwidth_chart, c.rotor_stability_margin_per_s, c.closed_loop_margin_per_s);
   const auto& o = s.optimizer;
   fmt::print(
-      "Optimizer: {}, quickness gradients roll {} / pitch {} (fits weighted {}), at most {} iterations, "
-      "move limit {}, relative step {:g}, tolerance {:g}\n",
+      "Optimizer: {}, quickness gradients roll {} / pitch {} (fits weighted {}), {} effort "
+      "gradient, at most {} iterations, move limit {}, relative step {:g}, tolerance {:g}\n",
       ToString(o.algorithm), ToString(o.roll_quickness_gradient),
-      ToString(o.pitch_quickness_gradient), ToString(o.fit_weighting), o.max_iterations,
+      ToString(o.pitch_quickness_gradient), ToString(o.fit_weighting), ToString(o.effort_gradient),
+      o.max_iterations,
       o.use_move_limits ? fmt::format("{:g} %", o.move_limit_fraction * 100.0) : "off",
       o.relative_step, o.tolerance);
   std::size_t iterations = 0, evaluations = 0;

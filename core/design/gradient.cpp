@@ -509,13 +509,16 @@ std::array<double, kNumDesignVariables> ConstraintGradientByFiniteDifferences(Pe
   return pg.constraints[static_cast<std::size_t>(constraint)];
 }
 
-ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll_method, GradientMethod pitch_method) {
+ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll_method,
+                                       GradientMethod pitch_method, EffortGradient effort) {
   const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = ThreadCpuSeconds();
   ProblemGradient pg;
   const Evaluation& base = set.baseline();
   pg.constraints.assign(kNumConstraints, {});
   pg.quickness.push_back(QuicknessConstraintGradient(set, kRollQuickness, roll_method));
   pg.quickness.push_back(QuicknessConstraintGradient(set, kPitchQuickness, pitch_method));
+  pg.quickness_cpu_seconds = ThreadCpuSeconds() - c0;
   for (const QuicknessGradient& q : pg.quickness) {
     if (!q.ok) {
       pg.message = fmt::format("{} gradient: {}", ConstraintNames()[static_cast<std::size_t>(q.constraint)], q.message);
@@ -523,8 +526,7 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
     }
     for (const auto& c : q.components) pg.constraints[static_cast<std::size_t>(q.constraint)][static_cast<std::size_t>(c.variable)] = c.value;
   }
-  const bool nonlinear_objective = !IsLowOrder(roll_method) || !IsLowOrder(pitch_method);
-  if (!AddFiniteDifferenceGradients(set, pg, true, nonlinear_objective)) return pg;
+  if (!AddFiniteDifferenceGradients(set, pg, true, effort == EffortGradient::kNonlinear)) return pg;
   // The objective the optimizer minimises: J when feasible, the sum of violations otherwise.
   if (base.feasible) {
     pg.objective = pg.control_effort;
@@ -538,6 +540,7 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
   }
   pg.ok = true;
   pg.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  pg.cpu_seconds = ThreadCpuSeconds() - c0;
   return pg;
 }
 

@@ -15,8 +15,9 @@
 ///    simulated and differenced the same way.
 /// Other constraints (bandwidth, stability) and the objective are differenced from their own functions:
 /// the bandwidth and eigenvalue constraints need only the perturbed linearizations. The objective's
-/// gradient comes from the perturbed nonlinear simulations with `full`, and from the control effort of
-/// the perturbed full linearized models otherwise (no extra nonlinear simulation).
+/// gradient comes from the perturbed nonlinear simulations (EffortGradient::kNonlinear; with `full`
+/// they are the quickness gradient's own runs) or from the control effort of the perturbed full
+/// linearized models (kLinearized: no extra nonlinear simulation), whatever the quickness method.
 ///
 /// Cost accounting (Table 1): each component's CPU time is reported excluding and including the perturbed
 /// trim + linearization, which the paper assumes available from the small-amplitude constraints.
@@ -182,12 +183,17 @@ struct ProblemGradient {
   std::array<double, kNumDesignVariables> objective{};               ///< of Evaluation::objective()
   std::vector<QuicknessGradient> quickness;                           ///< the two quickness gradients
   double seconds = 0;                                                 ///< wall time
+  double cpu_seconds = 0;            ///< CPU time of the calling thread, all of the gradient
+  double quickness_cpu_seconds = 0;  ///< of which the two quickness gradients
   bool ok = false;
   std::string message;
 };
 
-/// All gradients: quickness by the methods given, the rest by finite differences of their own functions.
-ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll_method, GradientMethod pitch_method);
+/// All gradients: quickness by the methods given, the objective's from `effort`, the rest by finite
+/// differences of their own functions.
+ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll_method,
+                                       GradientMethod pitch_method,
+                                       EffortGradient effort = EffortGradient::kNonlinear);
 
 /// Gradient of a bandwidth or stability constraint by finite differences of the perturbed linearizations.
 /// `message` receives the reason when a perturbed trim fails (the failed components are zero).

@@ -227,8 +227,12 @@ bool Optimizer::ComputeGradient() {
   for (int i = 0; i < kNumDesignVariables; ++i) go.skip[static_cast<std::size_t>(i)] = settings_.frozen[static_cast<std::size_t>(i)];
   go.keep_going = [this] { return KeepGoing(); };
   PerturbationSet set(problem_, *current_, go);
-  gradient_ = ComputeProblemGradient(set, settings_.roll_quickness_gradient, settings_.pitch_quickness_gradient);
+  gradient_ = ComputeProblemGradient(set, settings_.roll_quickness_gradient,
+                                     settings_.pitch_quickness_gradient, settings_.effort_gradient);
   ++summary_.gradient_evaluations;
+  summary_.gradient_wall_s += gradient_->seconds;
+  summary_.gradient_cpu_s += gradient_->cpu_seconds;
+  summary_.quickness_gradient_cpu_s += gradient_->quickness_cpu_seconds;
   return gradient_->ok;
 }
 

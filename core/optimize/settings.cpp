@@ -41,6 +41,21 @@ std::string_view Describe(GradientMethod m) {
   return "?";
 }
 
+std::string_view ToString(EffortGradient source) {
+  switch (source) {
+    case EffortGradient::kNonlinear: return "nonlinear";
+    case EffortGradient::kLinearized: return "linearized";
+  }
+  return "?";
+}
+
+std::optional<EffortGradient> ParseEffortGradient(std::string_view name) {
+  for (EffortGradient e : {EffortGradient::kNonlinear, EffortGradient::kLinearized}) {
+    if (ToString(e) == name) return e;
+  }
+  return std::nullopt;
+}
+
 bool IsTransferFunctionFit(GradientMethod m) {
   return m == GradientMethod::kTf3 || m == GradientMethod::kTf21 || m == GradientMethod::kTf31;
 }
@@ -56,6 +71,10 @@ std::string GradientMethodLabel(const OptimizerSettings& s) {
   }
   if (s.fit_weighting != FitWeighting::kPerPoint && UsesTransferFunctionFits(s)) {
     label.append(" ").append(ToString(s.fit_weighting));
+  }
+  // The default (nonlinear) is not written, so earlier records read the same.
+  if (s.effort_gradient != EffortGradient::kNonlinear) {
+    label.append(", effort ").append(ToString(s.effort_gradient));
   }
   return label;
 }

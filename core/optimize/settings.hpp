@@ -29,6 +29,16 @@ std::string_view Describe(GradientMethod method);
 /// True for the transfer-function fits (tf3, tf21, tf31), whose Eq. (7) weighting applies.
 bool IsTransferFunctionFit(GradientMethod method);
 
+/// Where the gradient of the control effort J (the objective once feasible) comes from:
+/// nonlinear: finite differences of J from the perturbed nonlinear manoeuvres, the same J the optimizer
+///   accepts or rejects candidates by (with `full` these runs exist anyway; with a low-order method they
+///   cost two nonlinear simulations per free variable);
+/// linearized: finite differences of J simulated on the perturbed closed-loop linearizations (no extra
+///   nonlinear simulation; an approximation of the function being minimised).
+enum class EffortGradient { kNonlinear, kLinearized };
+std::string_view ToString(EffortGradient source);
+std::optional<EffortGradient> ParseEffortGradient(std::string_view name);
+
 /// NLopt algorithm used for the approximate subproblem of each iteration (see optimizer.hpp).
 enum class Algorithm { kSlsqp, kCcsa, kCobyla };
 std::string_view ToString(Algorithm algorithm);
@@ -43,6 +53,9 @@ struct OptimizerSettings {
   GradientMethod pitch_quickness_gradient = GradientMethod::kTf3;
   /// Eq. (7) weighting of the tf3 / tf21 / tf31 fits (core/analysis/transfer_function_fit.hpp).
   FitWeighting fit_weighting = FitWeighting::kPerPoint;
+  /// Source of the objective's gradient (the same for every quickness method, so that runs with
+  /// different quickness methods differ only in the quickness gradient).
+  EffortGradient effort_gradient = EffortGradient::kNonlinear;
   int max_iterations = 40;
   /// Move limit per iteration as a fraction of each variable's current value (the paper's 40 %);
   /// disabled when `use_move_limits` is false (the side constraints still hold).
@@ -66,7 +79,8 @@ bool UsesTransferFunctionFits(const OptimizerSettings& settings);
 
 /// The quickness gradient methods of `settings` as recorded in the history: "tf3", or "tf3/tf21" when
 /// roll and pitch differ, with " frequency-integral" appended when a fit uses that weighting (the
-/// default per-point weighting is not written, so earlier records read the same).
+/// default per-point weighting is not written, so earlier records read the same), and ", effort
+/// linearized" when the objective's gradient comes from the linearizations.
 std::string GradientMethodLabel(const OptimizerSettings& settings);
 
 /// One entry of the optimization history. An "iteration" is one accepted design: the optimizer solved

@@ -197,5 +197,21 @@ sed 's/"fit_weighting": "frequency-integral"/"fit_weighting": "log"/' fi.json > 
 refused "bad fit_weighting in the file" "$tmp/badw.json" 'optimizer.fit_weighting' \
   "$exe" gradient --method tf3 --session "$tmp/badw.json"
 
+# The objective's gradient source: the session's (nonlinear by default), --effort-gradient for one run;
+# the linearized one is recorded in the gradient label, the nonlinear default is not.
+effort_of() { python3 -c 'import json,sys; d=json.load(sys.stdin); print(d["effort_gradient"], d["iterations"][-1]["gradient_method"])'; }
+e_nl=$("$exe" optimize --session "$tmp/fi.json" --no-save --gradients tf3 --max-iter 1 --json --quiet 2>/dev/null | effort_of)
+e_li=$("$exe" optimize --session "$tmp/fi.json" --no-save --gradients tf3 --effort-gradient linearized --max-iter 1 --json --quiet 2>/dev/null | effort_of)
+[ "$e_nl" = "nonlinear tf3 frequency-integral" ] || fail "optimize with the default effort gradient: '$e_nl'"
+[ "$e_li" = "linearized tf3 frequency-integral, effort linearized" ] || fail "optimize --effort-gradient linearized: '$e_li'"
+before=$(sha256sum fi.json)
+out=$("$exe" optimize --session "$tmp/fi.json" --effort-gradient exact 2>&1); code=$?
+[ "$code" = 2 ] || fail "bad --effort-gradient: exit $code, expected 2: $out"
+[ "$out" = "rotorhq: unknown --effort-gradient 'exact'; use nonlinear or linearized." ] || fail "bad --effort-gradient: $out"
+[ "$(sha256sum fi.json)" = "$before" ] || fail "bad --effort-gradient changed the session file"
+sed 's/"effort_gradient": "nonlinear"/"effort_gradient": "exact"/' fi.json > bade.json
+refused "bad effort_gradient in the file" "$tmp/bade.json" 'optimizer.effort_gradient' \
+  "$exe" optimize --no-save --session "$tmp/bade.json"
+
 if [ "$failures" -gt 0 ]; then echo "$failures failure(s)"; exit 1; fi
 echo "all session CLI checks passed"

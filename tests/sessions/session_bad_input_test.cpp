@@ -421,6 +421,21 @@ TEST_F(BadSession, FrozenSetAndNamedChoices) {
                                         "\"fit_weighting\": \"log\"");
   ExpectRefused(weighting, {"optimizer.fit_weighting", "unknown fit weighting \"log\"",
                             "per-point, frequency-integral"});
+  const std::string effort = Replace(GoodText(), "\"effort_gradient\": \"nonlinear\"",
+                                     "\"effort_gradient\": \"exact\"");
+  ExpectRefused(effort, {"optimizer.effort_gradient", "unknown effort gradient \"exact\"",
+                         "nonlinear, linearized"});
+}
+
+// Sessions written before effort_gradient existed load with the nonlinear effort gradient.
+TEST_F(BadSession, MissingEffortGradientIsNonlinear) {
+  testing::WriteFile(path_, Edited([](auto& j) { j["optimizer"].erase("effort_gradient"); }));
+  const LoadedSession s = LoadSession(path_);
+  EXPECT_TRUE(s.warnings.empty());
+  EXPECT_EQ(s.session.optimizer.effort_gradient, EffortGradient::kNonlinear);
+  const std::string saved = dir_ / "saved.json";
+  SaveSession(s.session, saved);
+  EXPECT_EQ(testing::ReadFile(saved), GoodText());
 }
 
 // Sessions written before fit_weighting existed load with the default weighting.

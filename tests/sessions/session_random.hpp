@@ -330,6 +330,9 @@ inline const std::vector<Mutator>& Mutators() {
     add("optimizer.fit_weighting", [](Session& s, Rng& g) {
       s.optimizer.fit_weighting = Coin(g) ? FitWeighting::kPerPoint : FitWeighting::kFrequencyIntegral;
     });
+    add("optimizer.effort_gradient", [](Session& s, Rng& g) {
+      s.optimizer.effort_gradient = Coin(g) ? EffortGradient::kNonlinear : EffortGradient::kLinearized;
+    });
     add("optimizer.max_iterations",
         [](Session& s, Rng& g) { s.optimizer.max_iterations = UniformInt(g, 0, 10000); });
     add("optimizer.use_move_limits",

@@ -444,6 +444,9 @@ Snapshot Controller::MakeSnapshot(const DisplayCaps& display, int tick) const {
   if (st.fit_weighting != FitWeighting::kPerPoint && UsesTransferFunctionFits(st)) {
     o.gradient_description += fmt::format(", fits weighted {}", ToString(st.fit_weighting));
   }
+  if (st.effort_gradient != EffortGradient::kNonlinear) {
+    o.gradient_description += fmt::format(", effort gradient {}", ToString(st.effort_gradient));
+  }
   o.max_iterations = st.max_iterations;
   for (const auto& rec : wb_->history()) {
     if (rec.kind != "iteration" && rec.kind != "rejected") continue;

@@ -223,7 +223,8 @@ TEST_F(GradientAtDefault, BandwidthGradientMatchesAnIndependentFiniteDifferenceO
 TEST_F(GradientAtDefault, LinearizedEffortGradientTracksTheNonlinearOne) {
   PerturbationSet a(B().problem, B().ev, GradientOptions{}), b(B().problem, B().ev, GradientOptions{});
   const ProblemGradient nl = ComputeProblemGradient(a, GradientMethod::kFull, GradientMethod::kFull);
-  const ProblemGradient li = ComputeProblemGradient(b, GradientMethod::kTf3, GradientMethod::kTf3);
+  const ProblemGradient li = ComputeProblemGradient(b, GradientMethod::kTf3, GradientMethod::kTf3,
+                                                    EffortGradient::kLinearized);
   ASSERT_TRUE(nl.ok && li.ok) << nl.message << li.message;
   const Design d = DefaultDesign();
   double big = 0;
@@ -236,6 +237,30 @@ TEST_F(GradientAtDefault, LinearizedEffortGradientTracksTheNonlinearOne) {
   }
   // The feasible default design's objective gradient is the effort gradient.
   EXPECT_EQ(nl.objective, nl.control_effort);
+}
+
+// With the nonlinear effort gradient, a low-order quickness method gets exactly the objective gradient
+// of `full` (the same perturbed nonlinear manoeuvres, the same steps): runs with different quickness
+// methods then differ only in the quickness gradient.
+TEST_F(GradientAtDefault, TheNonlinearEffortGradientIsTheSameWhateverTheQuicknessMethod) {
+  PerturbationSet a(B().problem, B().ev, GradientOptions{}), b(B().problem, B().ev, GradientOptions{});
+  const ProblemGradient full = ComputeProblemGradient(a, GradientMethod::kFull, GradientMethod::kFull,
+                                                      EffortGradient::kNonlinear);
+  const ProblemGradient tf = ComputeProblemGradient(b, GradientMethod::kTf21, GradientMethod::kTf3,
+                                                    EffortGradient::kNonlinear);
+  ASSERT_TRUE(full.ok && tf.ok) << full.message << tf.message;
+  EXPECT_EQ(tf.control_effort, full.control_effort);
+  EXPECT_EQ(tf.objective, full.objective);
+  // Every other non-quickness row is shared too.
+  for (int j = 0; j < kNumConstraints; ++j) {
+    if (j == kRollQuickness || j == kPitchQuickness) continue;
+    EXPECT_EQ(tf.constraints[static_cast<std::size_t>(j)], full.constraints[static_cast<std::size_t>(j)])
+        << ConstraintNames()[static_cast<std::size_t>(j)];
+  }
+  // The cost accounting: the quickness part is within the whole, both measured.
+  EXPECT_GT(tf.cpu_seconds, 0.0);
+  EXPECT_GE(tf.cpu_seconds, tf.quickness_cpu_seconds);
+  EXPECT_GT(tf.quickness_cpu_seconds, 0.0);
 }
 
 }  // namespace
