@@ -48,6 +48,7 @@ struct Problem {
   std::vector<double> w;
   std::vector<Complex> g;
   std::vector<double> sqrt_weight;
+  double emphasis_max_rad_s = 0.0;  // upper end of the emphasised band, for the in-band errors
 };
 
 Eigen::VectorXd ToInternal(const LowOrderTransferFunction& tf, const Layout& l) {
@@ -249,6 +250,7 @@ TransferFunctionFitResult Failed(TransferFunctionForm form, std::string message,
 std::string BuildProblem(const FrequencyResponse& data, TransferFunctionForm form,
                          const TransferFunctionFitOptions& opt, Problem& pb) {
   pb.layout = MakeLayout(form);
+  pb.emphasis_max_rad_s = opt.emphasis_max_rad_s;
   if (data.value.size() != data.omega_rad_s.size()) {
     return "the frequency response has different numbers of frequencies and values";
   }
@@ -320,6 +322,12 @@ TransferFunctionFitResult Finish(const Problem& pb, const Run& run, bool warm) {
         std::max(res.worst_magnitude_error_db, std::abs(20.0 * std::log10(std::abs(ratio))));
     res.worst_phase_error_deg =
         std::max(res.worst_phase_error_deg, std::abs(std::arg(ratio)) * kRadToDeg);
+    if (pb.w[i] <= pb.emphasis_max_rad_s) {
+      res.worst_in_band_magnitude_error_db = std::max(res.worst_in_band_magnitude_error_db,
+                                                      std::abs(20.0 * std::log10(std::abs(ratio))));
+      res.worst_in_band_phase_error_deg =
+          std::max(res.worst_in_band_phase_error_deg, std::abs(std::arg(ratio)) * kRadToDeg);
+    }
   }
   res.message = fmt::format("{} after {} iteration(s): {}.",
                             run.status == FitStatus::kConverged ? "Converged" : "Not converged",

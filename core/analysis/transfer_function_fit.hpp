@@ -122,6 +122,10 @@ struct TransferFunctionFitResult {
   double worst_magnitude_error_db =
       0.0;  ///< max |20 log10 |G_L/G|| over the points of [omega_min, omega_max]
   double worst_phase_error_deg = 0.0;  ///< max |arg(G_L/G)| (deg) over the same points
+  /// The same two errors over the emphasised band [omega_min, emphasis_max] only (0.3-10 rad/s by
+  /// default), where the quickness is decided: what the gradient's fit guard judges.
+  double worst_in_band_magnitude_error_db = 0.0;
+  double worst_in_band_phase_error_deg = 0.0;
   int iterations = 0;                  ///< LM iterations of the run that produced the result
   int points_used = 0;                 ///< data points inside the fit band
   bool warm_started = false;           ///< true when started from a previous fit

@@ -1,8 +1,10 @@
 #include "core/design/gradient.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -229,9 +231,94 @@ hq::ChartPoint PointFromExtrema(const std::vector<SignalExtrema>& e, bool* ok, s
 
 }  // namespace
 
+namespace {
+
+// The heading-free model's indices of the closed-loop states `states`.
+std::vector<int> HeadingFreeIndices(const std::vector<int>& map, const std::vector<int>& states) {
+  std::vector<int> out;
+  for (int s : states) {
+    for (std::size_t j = 0; j < map.size(); ++j) {
+      if (map[j] == s) out.push_back(static_cast<int>(j));
+    }
+  }
+  return out;
+}
+
+// The states kept by `method` in the heading-free model: those of Eq. (11), and for ss4 the
+// command-model states that only the pilot drives. These are found as the largest set of command
+// states whose rows of A involve no state outside the set (the heading error psi_m - psi, driven by
+// r, is not one of them).
+std::vector<int> KeptStates(const LinearModel& hf, const std::vector<int>& map, GradientMethod method,
+                            int* command_states) {
+  std::vector<int> keep = HeadingFreeIndices(map, CondensationStates(method));
+  *command_states = 0;
+  if (method != GradientMethod::kSs4) return keep;
+  std::vector<int> cmd = HeadingFreeIndices(map, {kPhiCmd, kPCmd, kThetaCmd, kQCmd, kPsiCmd, kRCmd});
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t a = 0; a < cmd.size(); ++a) {
+      const int i = cmd[a];
+      for (Eigen::Index j = 0; j < hf.A.cols(); ++j) {
+        if (hf.A(i, j) != 0.0 && std::find(cmd.begin(), cmd.end(), static_cast<int>(j)) == cmd.end()) {
+          cmd.erase(cmd.begin() + static_cast<std::ptrdiff_t>(a));
+          changed = true;
+          break;
+        }
+      }
+      if (changed) break;
+    }
+  }
+  keep.insert(keep.end(), cmd.begin(), cmd.end());
+  *command_states = static_cast<int>(cmd.size());
+  return keep;
+}
+
+}  // namespace
+
+double CondensationSplitRadius(const LinearModel& cl, GradientMethod method, double slow_below_rad_s) {
+  const auto [hf, map] = HeadingFreeModel(cl);
+  int command_states = 0;
+  return SlowModeSplitRadius(hf, KeptStates(hf, map, method, &command_states), slow_below_rad_s);
+}
+
+CondensedClosedLoop CondenseClosedLoop(const LinearModel& cl, GradientMethod method, const std::vector<int>& outputs,
+                                       double split_radius_rad_s) {
+  const auto [hf, map] = HeadingFreeModel(cl);
+  CondensedClosedLoop out;
+  const std::vector<int> keep = KeptStates(hf, map, method, &out.command_model_states);
+  out.aircraft_states = static_cast<int>(keep.size()) - out.command_model_states;
+  LinearModel sub = hf;
+  sub.C.resize(static_cast<Eigen::Index>(outputs.size()), hf.NumStates());
+  sub.D.resize(static_cast<Eigen::Index>(outputs.size()), hf.NumInputs());
+  for (std::size_t k = 0; k < outputs.size(); ++k) {
+    sub.C.row(static_cast<Eigen::Index>(k)) = hf.C.row(outputs[k]);
+    sub.D.row(static_cast<Eigen::Index>(k)) = hf.D.row(outputs[k]);
+  }
+  sub.outputs.clear();
+  out.condensation = CondenseTwoTimeScale(sub, keep, split_radius_rad_s);
+  out.model = out.condensation.model;
+  const auto& c = out.condensation;
+  std::string kept = out.command_model_states > 0
+                         ? fmt::format("{} aircraft states + the {}-state command model (exact)", out.aircraft_states,
+                                       out.command_model_states)
+                         : fmt::format("{} states", out.aircraft_states);
+  std::string slow;
+  if (!c.slow_eigenvalues.empty()) {
+    std::vector<std::string> ev;
+    for (const auto& l : c.slow_eigenvalues) {
+      if (l.imag() < 0) continue;  // one of each pair
+      ev.push_back(l.imag() > 0 ? fmt::format("{:.3g}±{:.3g}j", l.real(), l.imag()) : fmt::format("{:.3g}", l.real()));
+    }
+    slow = fmt::format("; {} slow mode(s) held at trim (|λ| < {:.3g} 1/s: {})", c.slow_eigenvalues.size(),
+                       c.split_radius_rad_s, fmt::join(ev, ", "));
+  }
+  out.description = fmt::format("{} of {} kept{}, {} residualized (Eq. 9)", kept, hf.NumStates(), slow,
+                                c.residualized_modes);
+  return out;
+}
+
 LowOrderPoint LowOrderChartPoint(const LinearModel& cl, GradientMethod method, const QuicknessLeg& leg,
-                                 const Problem& problem, const GradientOptions& o,
-                                 const std::optional<LowOrderTransferFunction>& warm) {
+                                 const Problem& problem, const GradientOptions& o, const LowOrderPoint* baseline) {
   LowOrderPoint out;
   const ManeuverSettings& ms = problem.settings.maneuvers;
   const double amp = leg.input == kLateral ? ms.roll_amplitude_rad : ms.pitch_amplitude_rad;
@@ -248,31 +335,34 @@ LowOrderPoint LowOrderChartPoint(const LinearModel& cl, GradientMethod method, c
       const TransferFunctionForm form = method == GradientMethod::kTf3    ? TransferFunctionForm::kThreePoles
                                         : method == GradientMethod::kTf21 ? TransferFunctionForm::kTwoPolesOneZero
                                                                           : TransferFunctionForm::kThreePolesOneZero;
+      const std::optional<LowOrderTransferFunction> warm =
+          baseline ? baseline->transfer_function : std::nullopt;
       const TransferFunctionFitResult fit =
           warm ? FitTransferFunction(fr, *warm, o.fit) : FitTransferFunction(fr, form, o.fit);
-      out.fit = FitQuality{fit.status, fit.epsilon, fit.worst_magnitude_error_db, fit.worst_phase_error_deg, fit.iterations};
+      out.fit = FitQuality{fit.status,
+                           fit.epsilon,
+                           fit.worst_magnitude_error_db,
+                           fit.worst_phase_error_deg,
+                           fit.worst_in_band_magnitude_error_db,
+                           fit.worst_in_band_phase_error_deg,
+                           fit.iterations};
       if (!fit.Usable()) {
         out.message = "transfer-function fit failed: " + fit.message;
         return out;
       }
       out.transfer_function = fit.model;
+      const auto& tf = fit.model;
+      out.description = fmt::format("k {:.4g}, z {:.4g}, p {:.4g}, zeta {:.4g}, wn {:.4g}", tf.gain, tf.zero_rad_s,
+                                    tf.pole_rad_s, tf.zeta, tf.omega_n_rad_s);
       reduced = fit.model.ToStateSpace();
       input = 0;
     } else {
-      const auto [hf, map] = HeadingFreeModel(cl);
-      std::vector<int> keep;
-      for (int s : CondensationStates(method)) {
-        for (std::size_t j = 0; j < map.size(); ++j) {
-          if (map[j] == s) keep.push_back(static_cast<int>(j));
-        }
-      }
-      LinearModel two = hf;
-      two.C.resize(2, hf.NumStates());
-      two.C.row(0) = hf.C.row(leg.attitude);
-      two.C.row(1) = hf.C.row(leg.rate);
-      two.D = Eigen::MatrixXd::Zero(2, hf.NumInputs());
-      two.outputs.clear();
-      reduced = Condense(two, keep);
+      // The baseline decides which modes are slow; its perturbed designs reuse the split.
+      out.split_radius_rad_s = baseline ? baseline->split_radius_rad_s
+                                        : CondensationSplitRadius(cl, method, o.condensation_slow_below_rad_s);
+      const CondensedClosedLoop c = CondenseClosedLoop(cl, method, {leg.attitude, leg.rate}, out.split_radius_rad_s);
+      reduced = c.model;
+      out.description = c.description;
     }
     // A low-order model that is unstable (condensing lightly damped states can make it so) has no
     // meaningful manoeuvre response: a reported failure, not a garbage gradient.
@@ -292,6 +382,46 @@ LowOrderPoint LowOrderChartPoint(const LinearModel& cl, GradientMethod method, c
     out.message = e.what();
   }
   return out;
+}
+
+LowOrderAccuracy JudgeLowOrderAccuracy(const hq::ChartPoint& full, const LowOrderPoint& low,
+                                       const std::vector<FitQuality>& fits, const GradientOptions& o) {
+  LowOrderAccuracy a;
+  a.full_point = full;
+  a.low_order_point = low.point;
+  a.fit = low.fit;
+  auto rel = [](double lo, double fu) { return std::abs(lo - fu) / std::max(std::abs(fu), 1e-12); };
+  a.x_relative_error = rel(low.point.x, full.x);
+  a.y_relative_error = rel(low.point.y, full.y);
+  for (const FitQuality& f : fits) {
+    a.worst_fit_magnitude_error_db = std::max(a.worst_fit_magnitude_error_db, f.worst_in_band_magnitude_error_db);
+    a.worst_fit_phase_error_deg = std::max(a.worst_fit_phase_error_deg, f.worst_in_band_phase_error_deg);
+  }
+  std::vector<std::string> why;
+  if (!(a.x_relative_error <= o.max_chart_point_relative_error)) {
+    why.push_back(fmt::format("its Δ_min {:.4g} rad is {:.0f} % from the full model's {:.4g} rad", low.point.x,
+                              100 * a.x_relative_error, full.x));
+  }
+  if (!(a.y_relative_error <= o.max_chart_point_relative_error)) {
+    why.push_back(fmt::format("its quickness {:.4g} 1/s is {:.0f} % from the full model's {:.4g} 1/s", low.point.y,
+                              100 * a.y_relative_error, full.y));
+  }
+  if (!why.empty()) {
+    why.back() += fmt::format(" (limit {:.0f} %)", 100 * o.max_chart_point_relative_error);
+  }
+  if (!(a.worst_fit_magnitude_error_db <= o.max_fit_magnitude_error_db)) {
+    why.push_back(fmt::format("a fit misses the magnitude by {:.1f} dB in {:.3g}-{:.3g} rad/s (limit {:.3g} dB)",
+                              a.worst_fit_magnitude_error_db, o.fit.omega_min_rad_s, o.fit.emphasis_max_rad_s,
+                              o.max_fit_magnitude_error_db));
+  }
+  if (!(a.worst_fit_phase_error_deg <= o.max_fit_phase_error_deg)) {
+    why.push_back(fmt::format("a fit misses the phase by {:.1f} deg in {:.3g}-{:.3g} rad/s (limit {:.3g} deg)",
+                              a.worst_fit_phase_error_deg, o.fit.omega_min_rad_s, o.fit.emphasis_max_rad_s,
+                              o.max_fit_phase_error_deg));
+  }
+  a.ok = why.empty();
+  if (!a.ok) a.reason = fmt::format("the baseline low-order model fails the accuracy guard: {}", fmt::join(why, "; "));
+  return a;
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -326,26 +456,28 @@ QuicknessGradient QuicknessConstraintGradient(PerturbationSet& set, int constrai
   g.geometry = ce.distance;
   const GradientOptions& o = set.options();
 
-  std::optional<LowOrderTransferFunction> warm;
-  hq::ChartPoint low_base;
+  LowOrderPoint low_base;
   if (IsLowOrder(method)) {
     const double t0 = ThreadCpuSeconds();
-    const LowOrderPoint lp = LowOrderChartPoint(base.linearization.closed_loop, method, leg, set.problem(), o, std::nullopt);
+    low_base = LowOrderChartPoint(base.linearization.closed_loop, method, leg, set.problem(), o, nullptr);
     g.baseline_seconds = ThreadCpuSeconds() - t0;
-    g.baseline_fit = lp.fit;
-    if (!lp.ok) {
-      g.message = "baseline low-order model: " + lp.message;
+    g.baseline_fit = low_base.fit;
+    g.low_order_description = low_base.description;
+    if (!low_base.ok) {
+      g.message = "baseline low-order model: " + low_base.message;
+      g.low_order_failed = true;
       return g;
     }
-    warm = lp.transfer_function;
-    low_base = lp.point;
-    g.low_order_point = lp.point;
-    if (lp.transfer_function) {
-      const auto& tf = *lp.transfer_function;
-      g.low_order_description = fmt::format("k {:.4g}, z {:.4g}, p {:.4g}, zeta {:.4g}, wn {:.4g}", tf.gain, tf.zero_rad_s,
-                                            tf.pole_rad_s, tf.zeta, tf.omega_n_rad_s);
-    } else {
-      g.low_order_description = fmt::format("{} states condensed to {}", kNumStates - 1, CondensationStates(method).size());
+    g.low_order_point = low_base.point;
+    // The guard on the chart point first: a model that misses the baseline response is not worth
+    // differencing. The full model's point is the baseline evaluation's, already computed.
+    std::vector<FitQuality> fits;
+    if (low_base.fit) fits.push_back(*low_base.fit);
+    g.accuracy = JudgeLowOrderAccuracy(g.point, low_base, fits, o);
+    if (!g.accuracy->ok) {
+      g.message = g.accuracy->reason;
+      g.low_order_failed = true;
+      return g;
     }
   }
 
@@ -389,14 +521,15 @@ QuicknessGradient QuicknessConstraintGradient(PerturbationSet& set, int constrai
         c.note = "perturbed trim failed: " + p.trim.message;
       } else {
         const double t0 = ThreadCpuSeconds();
-        const LowOrderPoint lp = LowOrderChartPoint(p.linearization->closed_loop, method, leg, set.problem(), o, warm);
+        const LowOrderPoint lp =
+            LowOrderChartPoint(p.linearization->closed_loop, method, leg, set.problem(), o, &low_base);
         c.method_seconds = ThreadCpuSeconds() - t0;
         c.fit = lp.fit;
         if (!lp.ok) {
           c.note = lp.message;
         } else {
-          c.dx = (lp.point.x - low_base.x) / p.step;
-          c.dy = (lp.point.y - low_base.y) / p.step;
+          c.dx = (lp.point.x - low_base.point.x) / p.step;
+          c.dy = (lp.point.y - low_base.point.y) / p.step;
           c.ok = true;
         }
       }
@@ -408,8 +541,22 @@ QuicknessGradient QuicknessConstraintGradient(PerturbationSet& set, int constrai
   for (const auto& c : g.components) {
     if (!c.ok) {
       g.ok = false;
+      g.low_order_failed = IsLowOrder(method);
       g.message = fmt::format("component {} failed: {}", DesignTable()[static_cast<std::size_t>(c.variable)].name, c.note);
       break;
+    }
+  }
+  if (g.ok && g.accuracy && low_base.fit) {
+    // The perturbed fits are judged as the baseline's: a poor one would make its component garbage.
+    std::vector<FitQuality> fits = {*low_base.fit};
+    for (const auto& c : g.components) {
+      if (c.fit) fits.push_back(*c.fit);
+    }
+    g.accuracy = JudgeLowOrderAccuracy(g.point, low_base, fits, o);
+    if (!g.accuracy->ok) {
+      g.ok = false;
+      g.low_order_failed = true;
+      g.message = g.accuracy->reason;
     }
   }
   return g;
@@ -514,8 +661,17 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
   ProblemGradient pg;
   const Evaluation& base = set.baseline();
   pg.constraints.assign(kNumConstraints, {});
-  pg.quickness.push_back(QuicknessConstraintGradient(set, kRollQuickness, roll_method));
-  pg.quickness.push_back(QuicknessConstraintGradient(set, kPitchQuickness, pitch_method));
+  for (auto [constraint, method] : {std::pair{kRollQuickness, roll_method}, std::pair{kPitchQuickness, pitch_method}}) {
+    QuicknessGradient q = QuicknessConstraintGradient(set, constraint, method);
+    if (!q.ok && q.low_order_failed) {
+      // The low-order method cannot be vouched for here: this constraint takes the full gradient
+      // (its perturbed trims are shared with the other gradients; the baseline run is the evaluation's).
+      pg.fallbacks.push_back({std::string(ConstraintNames()[static_cast<std::size_t>(constraint)]),
+                              std::string(ToString(method)), q.message});
+      q = QuicknessConstraintGradient(set, constraint, GradientMethod::kFull);
+    }
+    pg.quickness.push_back(std::move(q));
+  }
   for (const QuicknessGradient& q : pg.quickness) {
     if (!q.ok) {
       pg.message = fmt::format("{} gradient: {}", ConstraintNames()[static_cast<std::size_t>(q.constraint)], q.message);

@@ -29,11 +29,22 @@
 #include <string>
 #include <vector>
 
+#include "core/analysis/reduce.hpp"
 #include "core/analysis/transfer_function_fit.hpp"
 #include "core/design/problem.hpp"
 #include "core/optimize/settings.hpp"
 
 namespace rotorhq {
+
+/// Defaults of the low-order accuracy guard (GradientOptions; README "Constraint gradients"): the
+/// baseline low-order chart point within 25 % of the full model's in each coordinate; every fit
+/// within 6 dB (a factor of two) and 30 deg of the full linearized response over the emphasised
+/// band. On the default design and the Fig. 2 path every method passes with room (points within
+/// 15 %, fits within 2.8 dB and 7.4 deg). Eq. (7)'s epsilon is reported, not judged: its scale
+/// depends on the weighting and the number of points.
+inline constexpr double kMaxLowOrderChartPointRelativeError = 0.25;
+inline constexpr double kMaxLowOrderFitMagnitudeErrorDb = 6.0;
+inline constexpr double kMaxLowOrderFitPhaseErrorDeg = 30.0;
 
 struct GradientOptions {
   double relative_step = 1e-3;          ///< h_i = relative_step |X_i| (the paper's 0.1 %) ...
@@ -42,6 +53,20 @@ struct GradientOptions {
   int fit_points = 60;                  ///< frequencies of the low-order fits, log-spaced over the fit band
   TransferFunctionFitOptions fit;       ///< 0.3-20 rad/s, emphasis on 0.3-10 rad/s
   double low_order_dt_s = 0.005;        ///< time step of the low-order simulations
+  /// Condensation (ss4, ss10, ss14): a mode of the removed block with |lambda| below this is slow
+  /// and held at trim over the manoeuvre; the others are residualized (Eq. (9)). 0.25 1/s: a time
+  /// constant longer than the 4 s manoeuvre, below the 0.3 rad/s lower edge of the band where the
+  /// quickness is decided (README "Constraint gradients").
+  double condensation_slow_below_rad_s = 0.25;
+  /// The accuracy guard of every low-order method. The baseline low-order model's chart point
+  /// must lie within this relative distance of the full model's in each coordinate (Delta_min and
+  /// peak rate / peak attitude change): a model that misses the response it differentiates by more
+  /// is a reported method failure, not a gradient.
+  double max_chart_point_relative_error = kMaxLowOrderChartPointRelativeError;
+  /// The transfer-function fits (baseline and perturbed) must match the full model's frequency
+  /// response within these over the emphasised band (0.3-10 rad/s).
+  double max_fit_magnitude_error_db = kMaxLowOrderFitMagnitudeErrorDb;
+  double max_fit_phase_error_deg = kMaxLowOrderFitPhaseErrorDeg;
   std::array<bool, kNumDesignVariables> skip{};  ///< variables not differentiated (frozen)
   std::function<bool()> keep_going;     ///< return false to cancel
 };
@@ -110,7 +135,23 @@ struct FitQuality {
   double epsilon = 0;
   double worst_magnitude_error_db = 0;
   double worst_phase_error_deg = 0;
+  double worst_in_band_magnitude_error_db = 0;  ///< over the emphasised band (0.3-10 rad/s)
+  double worst_in_band_phase_error_deg = 0;
   int iterations = 0;
+};
+
+/// How the baseline low-order model of a quickness gradient compares with the full model: the
+/// accuracy guard of every low-order method (GradientOptions::max_*).
+struct LowOrderAccuracy {
+  hq::ChartPoint full_point;       ///< the full nonlinear model's baseline chart point
+  hq::ChartPoint low_order_point;  ///< the baseline low-order model's
+  double x_relative_error = 0;     ///< |x_low - x_full| / |x_full| (Delta_min)
+  double y_relative_error = 0;     ///< the same for peak rate / peak attitude change
+  std::optional<FitQuality> fit;   ///< tf methods: the baseline fit
+  /// tf methods: the worst in-band errors over the baseline and every perturbed fit.
+  double worst_fit_magnitude_error_db = 0, worst_fit_phase_error_deg = 0;
+  bool ok = false;
+  std::string reason;              ///< why the guard failed (empty when ok)
 };
 
 struct GradientComponent {
@@ -136,10 +177,14 @@ struct QuicknessGradient {
   std::optional<hq::ChartPoint> low_order_point;  ///< the baseline low-order model's own chart point
   std::optional<FitQuality> baseline_fit;
   std::string low_order_description; ///< e.g. the fitted transfer function
+  std::optional<LowOrderAccuracy> accuracy;  ///< low-order methods: the guard's figures
   double baseline_seconds = 0;       ///< CPU time of the baseline low-order model (fit + simulation)
   std::vector<GradientComponent> components;  ///< one per non-skipped variable, in design order
   bool ok = false;
   std::string message;
+  /// A low-order method failed (its model, a fit, or the accuracy guard): the optimizer then uses
+  /// the full gradient for this constraint. False for cancellation and for failures of `full`.
+  bool low_order_failed = false;
 };
 
 /// The gradient of a quickness constraint (kRollQuickness or kPitchQuickness) by `method`.
@@ -152,13 +197,47 @@ struct LowOrderPoint {
   hq::ChartPoint point;
   std::optional<FitQuality> fit;
   std::optional<LowOrderTransferFunction> transfer_function;
+  /// Condensation methods: the slow/fast split radius used (0: nothing held at trim) and a summary,
+  /// e.g. "4 aircraft states + 5-state command model; 2 slow modes held at trim, 22 residualized".
+  double split_radius_rad_s = 0;
+  std::string description;
 };
 
+/// A condensation method's reduced model of the (heading-free) closed loop.
+struct CondensedClosedLoop {
+  LinearModel model;  ///< inputs: the four pilot inputs; outputs: the rows asked for
+  int aircraft_states = 0;   ///< the states of Eq. (11) kept
+  int command_model_states = 0;  ///< ss4: the pilot-driven command-model states kept exactly
+  TwoTimeScaleCondensation condensation;  ///< split radius, slow eigenvalues held at trim
+  std::string description;
+};
+
+/// Condenses the closed loop for `method` (ss4, ss10, ss14), keeping output rows `outputs` of the
+/// closed loop's C and D. The kept states are those of Eq. (11); ss4 also keeps the command-model
+/// states that only the pilot drives (their rows of A involve no aircraft state), exactly, as the
+/// input filter they are: condensing them would remove the model-following feed-forward. Of the
+/// removed states the slow modes (|lambda| below `split_radius_rad_s`) are held at trim and the
+/// others residualized (CondenseTwoTimeScale); pass SlowModeSplitRadius's value for the baseline
+/// and the same value for its perturbed designs. Throws std::invalid_argument as Condense does.
+CondensedClosedLoop CondenseClosedLoop(const LinearModel& closed_loop, GradientMethod method,
+                                       const std::vector<int>& outputs, double split_radius_rad_s);
+/// The split radius CondenseClosedLoop should use for this closed loop (the baseline's).
+double CondensationSplitRadius(const LinearModel& closed_loop, GradientMethod method,
+                               double slow_below_rad_s);
+
 /// The low-order model of `method` (not full/full-central) built from a closed-loop linearization, and
-/// its chart point for the manoeuvre behind `leg`. `warm_start` seeds a transfer-function fit.
+/// its chart point for the manoeuvre behind `leg`. For a perturbed design, `baseline` is the
+/// baseline's result: its fit seeds the transfer-function fit and its split radius is reused by the
+/// condensation (so both models hold the same modes at trim); nullptr for the baseline itself.
 LowOrderPoint LowOrderChartPoint(const LinearModel& closed_loop, GradientMethod method, const QuicknessLeg& leg,
                                  const Problem& problem, const GradientOptions& options,
-                                 const std::optional<LowOrderTransferFunction>& warm_start);
+                                 const LowOrderPoint* baseline);
+
+/// The accuracy guard: compares the baseline low-order point `low` with the full model's `full`
+/// and, for fits, the fit qualities `fits` (baseline first) against the thresholds of `options`.
+LowOrderAccuracy JudgeLowOrderAccuracy(const hq::ChartPoint& full, const LowOrderPoint& low,
+                                       const std::vector<FitQuality>& fits,
+                                       const GradientOptions& options);
 
 /// The single-input single-output part of `model` that input `input` can reach (states never excited by
 /// that input are dropped; the response of `output` is unchanged). Used to make the fits' frequency
@@ -180,13 +259,18 @@ struct ProblemGradient {
   std::vector<std::array<double, kNumDesignVariables>> constraints;  ///< [constraint][variable]
   std::array<double, kNumDesignVariables> control_effort{};          ///< dJ/dX
   std::array<double, kNumDesignVariables> objective{};               ///< of Evaluation::objective()
-  std::vector<QuicknessGradient> quickness;                           ///< the two quickness gradients
+  std::vector<QuicknessGradient> quickness;                           ///< the two quickness gradients used
+  /// Quickness constraints whose low-order gradient failed (its guard or its model) and whose full
+  /// gradient was used instead, with the reason.
+  std::vector<GradientFallback> fallbacks;
   double seconds = 0;                                                 ///< wall time
   bool ok = false;
   std::string message;
 };
 
 /// All gradients: quickness by the methods given, the rest by finite differences of their own functions.
+/// A quickness constraint whose low-order gradient fails (QuicknessGradient::low_order_failed) gets
+/// the full gradient instead, listed in `fallbacks`.
 ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll_method, GradientMethod pitch_method);
 
 /// Gradient of a bandwidth or stability constraint by finite differences of the perturbed linearizations.

@@ -226,6 +226,7 @@ bool Optimizer::ComputeGradient() {
   GradientOptions go = MakeGradientOptions(settings_, bounds_);
   for (int i = 0; i < kNumDesignVariables; ++i) go.skip[static_cast<std::size_t>(i)] = settings_.frozen[static_cast<std::size_t>(i)];
   go.keep_going = [this] { return KeepGoing(); };
+  if (adjust_gradient_options_) adjust_gradient_options_(go);
   PerturbationSet set(problem_, *current_, go);
   gradient_ = ComputeProblemGradient(set, settings_.roll_quickness_gradient, settings_.pitch_quickness_gradient);
   ++summary_.gradient_evaluations;
@@ -390,6 +391,7 @@ std::optional<IterationRecord> Optimizer::Step() {
     if (!accept) {
       ++summary_.rejected;
       IterationRecord rej = MakeRecord(*next, "rejected", false, fmt::format("{}; move limit {:.3g} -> {:.3g}", note, move_limit_, 0.5 * move_limit_));
+      rej.fallbacks = gradient_->fallbacks;  // the gradient this candidate was built on
       Emit(std::move(rej));
       move_limit_ *= 0.5;
       if (move_limit_ < 1e-3 * mu_max) {
@@ -412,6 +414,8 @@ std::optional<IterationRecord> Optimizer::Step() {
     const bool was_feasible = cur.feasible;
     const Design old_design = cur.design;
     const std::array<double, kNumDesignVariables> old_grad = gradient_->objective;
+    // The record of this iteration says which constraints the step's gradient took from `full`.
+    const std::vector<GradientFallback> step_fallbacks = gradient_->fallbacks;
     current_ = std::move(next);
     ++accepted_;
     const bool phase_change = was_feasible != current_->feasible;
@@ -438,6 +442,7 @@ std::optional<IterationRecord> Optimizer::Step() {
     }
     move_limit_ = std::min(mu_max, move_limit_ * 1.5);
     IterationRecord rec = MakeRecord(*current_, "iteration", true, phase_change ? "feasible: switching to the control-effort objective" : "");
+    rec.fallbacks = step_fallbacks;
     Emit(rec);
     summary_.iterations = accepted_;
     summary_.final_objective = current_->objective();

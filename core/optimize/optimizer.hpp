@@ -107,6 +107,11 @@ class Optimizer {
   const OptimizerSettings& settings() const { return settings_; }
   /// Called with every new record (from the thread that steps).
   void SetRecordCallback(std::function<void(const IterationRecord&)> cb) { on_record_ = std::move(cb); }
+  /// Adjusts the gradient options after MakeGradientOptions (e.g. the accuracy guard's thresholds or
+  /// the condensation's slow-mode limit), for studies and tests; call before Step().
+  void SetGradientOptionsAdjuster(std::function<void(GradientOptions&)> adjust) {
+    adjust_gradient_options_ = std::move(adjust);
+  }
   /// Thread-safe: makes the current or next Step() stop as soon as possible (status kCancelled).
   void RequestCancel() { cancel_.store(true); }
 
@@ -136,6 +141,7 @@ class Optimizer {
   std::chrono::steady_clock::time_point start_time_;
   std::atomic<bool> cancel_{false};
   std::function<void(const IterationRecord&)> on_record_;
+  std::function<void(GradientOptions&)> adjust_gradient_options_;
   int accepted_ = 0;
 };
 

@@ -69,6 +69,15 @@ bool UsesTransferFunctionFits(const OptimizerSettings& settings);
 /// default per-point weighting is not written, so earlier records read the same).
 std::string GradientMethodLabel(const OptimizerSettings& settings);
 
+/// A quickness constraint whose low-order gradient failed (the accuracy guard, an unstable model, a
+/// failed fit) at the design a step was taken from, so that the full gradient was used for it.
+struct GradientFallback {
+  std::string constraint;  ///< e.g. "roll quickness"
+  std::string method;      ///< the method that failed, e.g. "ss4"
+  std::string reason;      ///< one sentence
+  bool operator==(const GradientFallback&) const = default;
+};
+
 /// One entry of the optimization history. An "iteration" is one accepted design: the optimizer solved
 /// the approximate subproblem at the previous accepted design, evaluated the candidate with the full
 /// model and accepted it (rejected candidates are recorded with accepted = false and do not count).
@@ -92,6 +101,10 @@ struct IterationRecord {
   /// e.g. "move limit halved". A design that could not be evaluated is recorded with objective and
   /// effort 0, no constraint values, feasible false, and the reason here.
   std::string note;
+  /// The quickness constraints for which the gradient that produced this design (at the previous
+  /// accepted design) used the full gradient because the chosen low-order method failed. Empty for
+  /// the start and for evaluations.
+  std::vector<GradientFallback> fallbacks;
 };
 
 }  // namespace rotorhq

@@ -159,5 +159,107 @@ TEST(Condense, RejectsBadKeepLists) {
   EXPECT_THROW(Condense(m, {1, 1}), std::invalid_argument);
 }
 
+
+// One kept state x, a fast removed state f (time constant eps) and a slow one s (rate sigma), the
+// analogue of p with the rotor and with u, v:
+//   x' = -x + a f + b s + u,   eps f' = -f + c x + d u,   s' = -sigma s + e x,
+// outputs y = [x, f, s]. Residualizing f and holding s at trim gives, in closed form,
+//   f = c x + d u, s = 0:  x' = (-1 + a c) x + (1 + a d) u,  y = [1, c, 0] x + [0, d, 0] u,
+// while Eq. (9) for both sets s = e x / sigma as well, which grows without bound as sigma -> 0.
+constexpr double kA = 0.7, kB = 2.0, kC = -0.4, kD = 0.3, kE = 1.5;
+LinearModel SlowFastModel(double eps, double sigma) {
+  LinearModel m;
+  m.A = (Eigen::MatrixXd(3, 3) << -1, kA, kB,  //
+         kC / eps, -1 / eps, 0,                //
+         kE, 0, -sigma)
+            .finished();
+  m.B = (Eigen::MatrixXd(3, 1) << 1, kD / eps, 0).finished();
+  m.C = Eigen::MatrixXd::Identity(3, 3);
+  m.D = Eigen::MatrixXd::Zero(3, 1);
+  return m;
+}
+
+TEST(CondenseTwoTimeScale, ResidualizesTheFastStateAndHoldsTheSlowOneAtTrim) {
+  const LinearModel m = SlowFastModel(1e-2, 2e-3);
+  const double split = SlowModeSplitRadius(m, {0}, 0.25);
+  // The removed block's eigenvalues are -100 and -0.002: the split is their geometric middle.
+  EXPECT_NEAR(split, std::sqrt(100.0 * 2e-3), 1e-9);
+  const TwoTimeScaleCondensation r = CondenseTwoTimeScale(m, {0}, split);
+  ASSERT_EQ(r.slow_eigenvalues.size(), 1u);
+  EXPECT_NEAR(r.slow_eigenvalues[0].real(), -2e-3, 1e-12);
+  EXPECT_EQ(r.residualized_modes, 1);
+  EXPECT_NEAR(r.model.A(0, 0), -1 + kA * kC, 1e-12);
+  EXPECT_NEAR(r.model.B(0, 0), 1 + kA * kD, 1e-12);
+  EXPECT_NEAR(r.model.C(0, 0), 1.0, 1e-12);
+  EXPECT_NEAR(r.model.C(1, 0), kC, 1e-12);
+  EXPECT_NEAR(r.model.C(2, 0), 0.0, 1e-12);
+  EXPECT_NEAR(r.model.D(1, 0), kD, 1e-12);
+  EXPECT_NEAR(r.model.D(2, 0), 0.0, 1e-12);
+  // Eq. (9) residualizes the slow state too: A_1 = -1 + a c + b e / sigma, here +1500 1/s.
+  const LinearModel q = Condense(m, {0});
+  EXPECT_NEAR(q.A(0, 0), -1 + kA * kC + kB * kE / 2e-3, 1e-6);
+  // No slow mode below the limit: exactly Eq. (9).
+  EXPECT_EQ(SlowModeSplitRadius(m, {0}, 1e-3), 0.0);
+  const TwoTimeScaleCondensation all = CondenseTwoTimeScale(m, {0}, 0.0);
+  EXPECT_LT((all.model.A - q.A).norm(), 1e-12);
+  EXPECT_TRUE(all.slow_eigenvalues.empty());
+}
+
+TEST(CondenseTwoTimeScale, DoesNotDependOnTheCoordinatesOfTheRemovedStates) {
+  // The split is modal: mixing the removed states by any invertible T (so that no state is purely
+  // fast or slow) gives the same reduced model, which is the closed form above.
+  const LinearModel m = SlowFastModel(1e-2, 2e-3);
+  Eigen::MatrixXd t = Eigen::MatrixXd::Identity(3, 3);
+  t.block(1, 1, 2, 2) << 1.0, 0.6, -0.8, 1.3;
+  LinearModel mixed = m;
+  mixed.A = t.inverse() * m.A * t;  // z = T^-1 x: z's removed coordinates mix f and s
+  mixed.B = t.inverse() * m.B;
+  mixed.C = m.C * t;
+  const TwoTimeScaleCondensation r =
+      CondenseTwoTimeScale(mixed, {0}, SlowModeSplitRadius(mixed, {0}, 0.25));
+  EXPECT_NEAR(r.model.A(0, 0), -1 + kA * kC, 1e-10);
+  EXPECT_NEAR(r.model.B(0, 0), 1 + kA * kD, 1e-10);
+  EXPECT_NEAR(r.model.C(1, 0), kC, 1e-10);
+  EXPECT_NEAR(r.model.C(2, 0), 0.0, 1e-10);
+  EXPECT_NEAR(r.model.D(1, 0), kD, 1e-10);
+}
+
+TEST(CondenseTwoTimeScale, RepeatedFastEigenvaluesWithoutEigenvectorsAreExact) {
+  // A removed block with a Jordan block (repeated pole, one eigenvector) and a slow state: the
+  // sign-function projector needs no eigenvectors, and with nothing slow the result is Eq. (9).
+  LinearModel m;
+  m.A = (Eigen::MatrixXd(4, 4) << -1, 1, 0, 0.5,  //
+         0.5, -5, 1, 0,                           //
+         0.2, 0, -5, 0,                           //
+         1, 0, 0, -1e-3)
+            .finished();
+  m.B = (Eigen::MatrixXd(4, 1) << 1, 0, 2, 0).finished();
+  m.C = Eigen::MatrixXd::Identity(4, 4);
+  m.D = Eigen::MatrixXd::Zero(4, 1);
+  const TwoTimeScaleCondensation r = CondenseTwoTimeScale(m, {0}, SlowModeSplitRadius(m, {0}, 0.25));
+  ASSERT_EQ(r.slow_eigenvalues.size(), 1u);
+  // Closed form: the slow state is decoupled from the fast ones in A_CC, so holding it drops its
+  // row and column, and Eq. (9) on the remaining 3x3 model gives the reference.
+  LinearModel dropped;
+  dropped.A = m.A.topLeftCorner(3, 3);
+  dropped.B = m.B.topRows(3);
+  dropped.C = m.C.topLeftCorner(3, 3);
+  dropped.D = m.D.topRows(3);
+  const LinearModel ref = Condense(dropped, {0});
+  EXPECT_LT((r.model.A - ref.A).norm(), 1e-11);
+  EXPECT_LT((r.model.B - ref.B).norm(), 1e-11);
+  EXPECT_LT((r.model.C.topRows(3) - ref.C).norm(), 1e-11);
+  EXPECT_LT(r.model.C.row(3).norm(), 1e-11);
+  m.A(3, 3) = -8.0;  // now fast: no slow mode, Eq. (9) exactly
+  EXPECT_EQ(SlowModeSplitRadius(m, {0}, 0.25), 0.0);
+  EXPECT_LT((CondenseTwoTimeScale(m, {0}, 0.0).model.A - Condense(m, {0}).A).norm(), 1e-12);
+}
+
+TEST(CondenseTwoTimeScale, RefusesABadSplitRadius) {
+  const LinearModel m = SlowFastModel(1e-2, 0.5);
+  EXPECT_THROW(CondenseTwoTimeScale(m, {0}, -1.0), std::invalid_argument);
+  EXPECT_THROW(CondenseTwoTimeScale(m, {0}, std::nan("")), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace rotorhq

@@ -92,7 +92,7 @@ TEST(Gradient, TransferFunctionMethodRecoversAnExactlyThirdOrderAircraft) {
   m.A(kQ, kQ) = -a2;
   m.B(kQ, kLateral) = k;
   GradientOptions o;
-  const LowOrderPoint lp = LowOrderChartPoint(m, GradientMethod::kTf3, LegOf(kRollQuickness), B().problem, o, std::nullopt);
+  const LowOrderPoint lp = LowOrderChartPoint(m, GradientMethod::kTf3, LegOf(kRollQuickness), B().problem, o, nullptr);
   ASSERT_TRUE(lp.ok) << lp.message;
   ASSERT_TRUE(lp.transfer_function.has_value());
   EXPECT_NEAR(lp.transfer_function->pole_rad_s, p, 1e-3 * p);
@@ -199,7 +199,7 @@ TEST_F(GradientAtDefault, UnstableCondensedModelIsAReportedFailure) {
   LinearModel cl = B().ev.linearization.closed_loop;
   cl.A(kP, kP) += 60.0;
   const LowOrderPoint lp = LowOrderChartPoint(cl, GradientMethod::kSs4, LegOf(kRollQuickness),
-                                              B().problem, GradientOptions{}, std::nullopt);
+                                              B().problem, GradientOptions{}, nullptr);
   ASSERT_FALSE(lp.ok);
   EXPECT_NE(lp.message.find("unstable"), std::string::npos) << lp.message;
 }
@@ -236,6 +236,96 @@ TEST_F(GradientAtDefault, LinearizedEffortGradientTracksTheNonlinearOne) {
   }
   // The feasible default design's objective gradient is the effort gradient.
   EXPECT_EQ(nl.objective, nl.control_effort);
+}
+
+
+// The condensed models of Eq. (11) with the slow modes held at trim give the full model's chart
+// point for roll and pitch at the default design (the guard's 25 %; ss14 within 5 %).
+TEST_F(GradientAtDefault, CondensedBaselinesMatchTheFullModel) {
+  for (int constraint : {kRollQuickness, kPitchQuickness}) {
+    const ChartEvaluation& ce = constraint == kRollQuickness ? B().ev.roll_quickness : B().ev.pitch_quickness;
+    for (GradientMethod m : {GradientMethod::kSs4, GradientMethod::kSs10, GradientMethod::kSs14}) {
+      const LowOrderPoint lp = LowOrderChartPoint(B().ev.linearization.closed_loop, m, LegOf(constraint),
+                                                  B().problem, GradientOptions{}, nullptr);
+      ASSERT_TRUE(lp.ok) << lp.message;
+      const double tol = m == GradientMethod::kSs14 ? 0.05 : 0.25;
+      EXPECT_NEAR(lp.point.x, ce.point.x, tol * ce.point.x) << ToString(m) << " " << constraint;
+      EXPECT_NEAR(lp.point.y, ce.point.y, tol * ce.point.y) << ToString(m) << " " << constraint;
+      // u and v (the surge and sway modes, |lambda| ~ 0.005 1/s) are the slow modes held at trim.
+      EXPECT_GT(lp.split_radius_rad_s, 0.0);
+      EXPECT_NE(lp.description.find("2 slow mode(s) held at trim"), std::string::npos) << lp.description;
+    }
+  }
+}
+
+// The paper's Eq. (9) alone (every removed state residualized: u, v take huge quasi-static values)
+// is the deliberately bad low-order model: the guard must turn it into a reported failure with the
+// reason, and the problem gradient must fall back to the full gradient for that constraint.
+TEST_F(GradientAtDefault, TheGuardReportsABadLowOrderModelAndTheFullGradientIsUsed) {
+  GradientOptions bad;
+  bad.condensation_slow_below_rad_s = 0.0;
+  bad.skip.fill(true);
+  bad.skip[kGainRoll] = bad.skip[kRollPole] = false;
+  PerturbationSet set(B().problem, B().ev, bad);
+  const QuicknessGradient g = QuicknessConstraintGradient(set, kRollQuickness, GradientMethod::kSs4);
+  ASSERT_FALSE(g.ok);
+  EXPECT_TRUE(g.low_order_failed);
+  ASSERT_TRUE(g.accuracy);
+  EXPECT_FALSE(g.accuracy->ok);
+  EXPECT_GT(g.accuracy->x_relative_error, 0.25);  // Delta_min about 0.03 rad against 0.35 rad
+  EXPECT_NE(g.message.find("accuracy guard"), std::string::npos) << g.message;
+  EXPECT_NE(g.message.find("limit 25 %"), std::string::npos) << g.message;
+  EXPECT_TRUE(g.components.empty());
+  // The same model with the slow modes held passes.
+  GradientOptions good = bad;
+  good.condensation_slow_below_rad_s = GradientOptions{}.condensation_slow_below_rad_s;
+  PerturbationSet set_good(B().problem, B().ev, good);
+  const QuicknessGradient ok = QuicknessConstraintGradient(set_good, kRollQuickness, GradientMethod::kSs4);
+  ASSERT_TRUE(ok.ok) << ok.message;
+  ASSERT_TRUE(ok.accuracy && ok.accuracy->ok);
+  EXPECT_LT(ok.accuracy->x_relative_error, 0.25);
+
+  // The optimizer's gradient: both quickness constraints fall back to `full`, with the reason, and
+  // their rows are the full gradient's.
+  PerturbationSet set2(B().problem, B().ev, bad);
+  const ProblemGradient pg = ComputeProblemGradient(set2, GradientMethod::kSs4, GradientMethod::kSs4);
+  ASSERT_TRUE(pg.ok) << pg.message;
+  ASSERT_EQ(pg.fallbacks.size(), 2u);
+  EXPECT_EQ(pg.fallbacks[0].constraint, "roll quickness");
+  EXPECT_EQ(pg.fallbacks[0].method, "ss4");
+  EXPECT_NE(pg.fallbacks[0].reason.find("accuracy guard"), std::string::npos) << pg.fallbacks[0].reason;
+  EXPECT_EQ(pg.fallbacks[1].constraint, "pitch quickness");
+  PerturbationSet set3(B().problem, B().ev, bad);
+  const QuicknessGradient full = QuicknessConstraintGradient(set3, kRollQuickness, GradientMethod::kFull);
+  ASSERT_TRUE(full.ok) << full.message;
+  EXPECT_EQ(pg.quickness[0].method, GradientMethod::kFull);
+  for (const auto& c : full.components) {
+    EXPECT_DOUBLE_EQ(pg.constraints[kRollQuickness][static_cast<std::size_t>(c.variable)], c.value);
+  }
+}
+
+TEST_F(GradientAtDefault, TheGuardJudgesTheFitsToo) {
+  // Thresholds below what tf3 achieves make its fit "poor": a reported failure naming the fit.
+  GradientOptions o;
+  o.max_fit_magnitude_error_db = 0.01;
+  o.skip.fill(true);
+  o.skip[kRollPole] = false;
+  PerturbationSet set(B().problem, B().ev, o);
+  const QuicknessGradient g = QuicknessConstraintGradient(set, kRollQuickness, GradientMethod::kTf3);
+  ASSERT_FALSE(g.ok);
+  EXPECT_TRUE(g.low_order_failed);
+  ASSERT_TRUE(g.accuracy && g.accuracy->fit);
+  EXPECT_GT(g.accuracy->worst_fit_magnitude_error_db, 0.01);
+  EXPECT_NE(g.message.find("dB"), std::string::npos) << g.message;
+  // With the documented thresholds it passes, and its in-band errors are those of the fit itself.
+  PerturbationSet set_ok(B().problem, B().ev, GradientOptions{});
+  const QuicknessGradient ok = QuicknessConstraintGradient(set_ok, kRollQuickness, GradientMethod::kTf3);
+  ASSERT_TRUE(ok.ok) << ok.message;
+  ASSERT_TRUE(ok.accuracy && ok.accuracy->fit && ok.baseline_fit);
+  EXPECT_GE(ok.accuracy->worst_fit_magnitude_error_db, ok.baseline_fit->worst_in_band_magnitude_error_db);
+  EXPECT_LE(ok.baseline_fit->worst_in_band_magnitude_error_db, ok.baseline_fit->worst_magnitude_error_db);
+  EXPECT_LT(ok.accuracy->worst_fit_magnitude_error_db, kMaxLowOrderFitMagnitudeErrorDb);
+  EXPECT_LT(ok.accuracy->worst_fit_phase_error_deg, kMaxLowOrderFitPhaseErrorDeg);
 }
 
 }  // namespace
