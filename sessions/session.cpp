@@ -75,8 +75,9 @@ static_assert(sizeof(OptimizerSettings) ==
               "OptimizerSettings changed: update kOptimizerFields in sessions/session.cpp and the "
               "session tests");
 static_assert(
-    sizeof(IterationRecord) ==
-        4 * sizeof(std::string) + sizeof(std::vector<double>) + sizeof(Design) + 8 * sizeof(double),
+    sizeof(IterationRecord) == 4 * sizeof(std::string) + sizeof(std::vector<double>) +
+                                   sizeof(std::vector<GradientFallback>) + sizeof(Design) +
+                                   8 * sizeof(double),
     "IterationRecord changed: update the record reader and writer in sessions/session.cpp");
 
 const std::array<Field<RotorParameters>, 16> kRotorFields = {{
@@ -206,6 +207,12 @@ const std::array<std::string_view, 10> kTopRequired = {
     "format",         "version", "name",    "aircraft",  "design",
     "initial_design", "bounds",  "problem", "optimizer", "history"};
 const std::array<std::string_view, 4> kTopOptional = {"links", "spec_file", "notes", "view"};
+
+// A record's optional list of quickness gradients that fell back to the full gradient (absent in
+// files written before it existed, and written only when not empty).
+constexpr std::string_view kFallbacksKey = "fallbacks";
+const std::array<std::string_view, 3> kFallbackKeys = {"constraint", "method", "reason"};
+constexpr std::size_t kMaxFallbacks = 100;
 
 constexpr std::size_t kMaxConstraintValues = 1000;
 constexpr std::size_t kMaxWarnings = 20;
@@ -647,7 +654,7 @@ OptimizerSettings ReadOptimizer(const Reader& r, const Pointer& p) {
 }
 
 IterationRecord ReadRecord(const Reader& r, const Pointer& p) {
-  r.Object(p, {kRecordKeys.begin(), kRecordKeys.end()});
+  r.Object(p, {kRecordKeys.begin(), kRecordKeys.end()}, {kFallbacksKey});
   IterationRecord rec;
   rec.k = static_cast<int>(r.Integer(p / "k", 0, INT_MAX));
   rec.kind = r.String(p / "kind");
@@ -686,6 +693,21 @@ IterationRecord ReadRecord(const Reader& r, const Pointer& p) {
   rec.wall_time_s = r.Number(p / "wall_time_s", kMaxResultMagnitude);
   if (rec.wall_time_s < 0) r.Fail(p / "wall_time_s", "a wall time cannot be negative");
   rec.note = r.String(p / "note");
+  if (r.At(p).contains(kFallbacksKey)) {
+    const Pointer fp = p / std::string(kFallbacksKey);
+    const json& f = r.At(fp);
+    if (!f.is_array()) {
+      r.Fail(fp, fmt::format("must be an array of gradient fallbacks, not {}", JsonTypeName(f)));
+    }
+    if (f.size() > kMaxFallbacks) {
+      r.Fail(fp, fmt::format("has {} entries, more than the {} a record can hold", f.size(), kMaxFallbacks));
+    }
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      r.Object(fp / i, {kFallbackKeys.begin(), kFallbackKeys.end()});
+      rec.fallbacks.push_back({r.String(fp / i / "constraint"), r.String(fp / i / "method"),
+                               r.String(fp / i / "reason")});
+    }
+  }
   return rec;
 }
 
@@ -888,6 +910,17 @@ OrderedJson RecordToOrderedJson(const IterationRecord& rec) {
   j["gradient_evaluations"] = rec.gradient_evaluations;
   j["wall_time_s"] = rec.wall_time_s;
   j["note"] = rec.note;
+  if (!rec.fallbacks.empty()) {
+    OrderedJson f = OrderedJson::array();
+    for (const GradientFallback& fb : rec.fallbacks) {
+      OrderedJson e = OrderedJson::object();
+      e["constraint"] = fb.constraint;
+      e["method"] = fb.method;
+      e["reason"] = fb.reason;
+      f.push_back(std::move(e));
+    }
+    j[std::string(kFallbacksKey)] = std::move(f);
+  }
   return j;
 }
 
@@ -1015,7 +1048,7 @@ bool SameRecord(const IterationRecord& a, const IterationRecord& b) {
          a.phase == b.phase && a.gradient_method == b.gradient_method &&
          a.function_evaluations == b.function_evaluations &&
          a.gradient_evaluations == b.gradient_evaluations &&
-         SameDouble(a.wall_time_s, b.wall_time_s) && a.note == b.note;
+         SameDouble(a.wall_time_s, b.wall_time_s) && a.note == b.note && a.fallbacks == b.fallbacks;
 }
 
 bool operator==(const Session& a, const Session& b) {

@@ -47,7 +47,37 @@ GradientMethod ParseMethodOrThrow(const std::string& text) {
   throw UsageError(fmt::format("unknown gradient method '{}'; use full, full-central, tf3, tf21, tf31, ss4, ss10 or ss14.", text));
 }
 
-Json QuicknessGradientToJson(const QuicknessGradient& g, const Design& d) {
+Json FitToJson(const FitQuality& f) {
+  return {{"status", std::string(ToString(f.status))},
+          {"epsilon", f.epsilon},
+          {"worst_magnitude_error_db", f.worst_magnitude_error_db},
+          {"worst_phase_error_deg", f.worst_phase_error_deg},
+          {"worst_in_band_magnitude_error_db", f.worst_in_band_magnitude_error_db},
+          {"worst_in_band_phase_error_deg", f.worst_in_band_phase_error_deg},
+          {"iterations", f.iterations}};
+}
+
+Json AccuracyToJson(const LowOrderAccuracy& a, const GradientOptions& go) {
+  Json j;
+  j["ok"] = a.ok;
+  if (!a.reason.empty()) j["reason"] = a.reason;
+  j["full_point"] = {{"x", a.full_point.x}, {"y", a.full_point.y}};
+  j["low_order_point"] = {{"x", a.low_order_point.x}, {"y", a.low_order_point.y}};
+  j["x_relative_error"] = a.x_relative_error;
+  j["y_relative_error"] = a.y_relative_error;
+  j["max_chart_point_relative_error"] = go.max_chart_point_relative_error;
+  if (a.fit) {
+    j["epsilon"] = a.fit->epsilon;
+    j["worst_fit_magnitude_error_db"] = a.worst_fit_magnitude_error_db;
+    j["worst_fit_phase_error_deg"] = a.worst_fit_phase_error_deg;
+    j["max_fit_magnitude_error_db"] = go.max_fit_magnitude_error_db;
+    j["max_fit_phase_error_deg"] = go.max_fit_phase_error_deg;
+    j["fit_band_rad_s"] = {go.fit.omega_min_rad_s, go.fit.emphasis_max_rad_s};
+  }
+  return j;
+}
+
+Json QuicknessGradientToJson(const QuicknessGradient& g, const Design& d, const GradientOptions& go) {
   Json j;
   j["method"] = std::string(ToString(g.method));
   j["method_description"] = std::string(Describe(g.method));
@@ -59,6 +89,9 @@ Json QuicknessGradientToJson(const QuicknessGradient& g, const Design& d) {
   j["geometry"] = {{"dg_dx", g.geometry.dg_dx}, {"dg_dy", g.geometry.dg_dy}, {"foot_on", std::string(hq::ToString(g.geometry.element))}};
   if (g.low_order_point) j["low_order_point"] = {{"x", g.low_order_point->x}, {"y", g.low_order_point->y}};
   if (!g.low_order_description.empty()) j["low_order_model"] = g.low_order_description;
+  if (g.low_order_failed) j["low_order_failed"] = true;
+  if (g.baseline_fit) j["baseline_fit"] = FitToJson(*g.baseline_fit);
+  if (g.accuracy) j["accuracy"] = AccuracyToJson(*g.accuracy, go);
   j["baseline_seconds"] = g.baseline_seconds;
   j["components"] = Json::array();
   for (const auto& c : g.components) {
@@ -73,11 +106,7 @@ Json QuicknessGradientToJson(const QuicknessGradient& g, const Design& d) {
     cj["dy_dX"] = c.dy;
     cj["ok"] = c.ok;
     if (!c.note.empty()) cj["note"] = c.note;
-    if (c.fit) {
-      cj["fit"] = {{"status", std::string(ToString(c.fit->status))}, {"epsilon", c.fit->epsilon},
-                   {"worst_magnitude_error_db", c.fit->worst_magnitude_error_db},
-                   {"worst_phase_error_deg", c.fit->worst_phase_error_deg}, {"iterations", c.fit->iterations}};
-    }
+    if (c.fit) cj["fit"] = FitToJson(*c.fit);
     j["components"].push_back(cj);
   }
   return j;
@@ -148,7 +177,7 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
   }
   const QuicknessGradient g = QuicknessConstraintGradient(set, constraint, method);
   if (o.json) {
-    Json j = QuicknessGradientToJson(g, c.design());
+    Json j = QuicknessGradientToJson(g, c.design(), go);
     if (IsTransferFunctionFit(g.method)) j["fit_weighting"] = std::string(ToString(go.fit.weighting));
     j["relative_step"] = go.relative_step;
     j["case"] = c.label;
@@ -166,6 +195,18 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
     fmt::print("  low-order baseline point ({:.3f} deg, {:.4f} 1/s), {:.2f} ms; {}{}\n", g.low_order_point->x * kDeg,
                g.low_order_point->y, g.baseline_seconds * 1e3, g.low_order_description,
                fit ? fmt::format("; fit weighting {}", ToString(go.fit.weighting)) : "");
+  }
+  if (g.accuracy) {
+    const LowOrderAccuracy& a = *g.accuracy;
+    fmt::print("  accuracy guard {}: chart point off by {:.1f} % (Δ_min) and {:.1f} % (quickness), limit {:.0f} %{}\n",
+               a.ok ? "passed" : "FAILED", 100 * a.x_relative_error, 100 * a.y_relative_error,
+               100 * go.max_chart_point_relative_error,
+               a.fit ? fmt::format("; fits: ε {:.3g}, worst {:.2f} dB / {:.1f} deg in {:.3g}-{:.3g} rad/s (limits {:.3g} dB, "
+                                   "{:.3g} deg)",
+                                   a.fit->epsilon, a.worst_fit_magnitude_error_db, a.worst_fit_phase_error_deg,
+                                   go.fit.omega_min_rad_s, go.fit.emphasis_max_rad_s, go.max_fit_magnitude_error_db,
+                                   go.max_fit_phase_error_deg)
+                     : "");
   }
   if (!g.message.empty()) fmt::print("  {}\n", g.message);
   fmt::print("\n  {:<8} {:>13} {:>12} {:>13} {:>13} {:>10} {:>10}  {}\n", "X", "dg/dX", "X dg/dX", "dx/dX deg", "dy/dX 1/s",

@@ -44,6 +44,10 @@ Json RecordToJson(const IterationRecord& r) {
   j["gradient_evaluations"] = r.gradient_evaluations;
   j["wall_time_s"] = r.wall_time_s;
   if (!r.note.empty()) j["note"] = r.note;
+  if (!r.fallbacks.empty()) {
+    j["fallbacks"] = Json::array();
+    for (const auto& f : r.fallbacks) j["fallbacks"].push_back({{"constraint", f.constraint}, {"method", f.method}, {"reason", f.reason}});
+  }
   return j;
 }
 
@@ -226,6 +230,9 @@ int RunOptimize(const OptimizeOptions& o, const ProblemOptions& po) {
       fmt::print("  iteration {:>3}: {} {:10.4f}  max g {:+.4f}  {}  {:5.1f} s{}\n", rec->k,
                  rec->feasible ? "effort    " : "violations", rec->objective, max_g,
                  rec->feasible ? "feasible  " : "INFEASIBLE", rec->wall_time_s, rec->note.empty() ? "" : "  (" + rec->note + ")");
+      for (const auto& f : rec->fallbacks) {
+        fmt::print("                  {} gradient: full instead of {} ({})\n", f.constraint, f.method, f.reason);
+      }
       std::fflush(stdout);
     } else if (tty) {
       fmt::print(stderr, "\r\033[Kiteration {}: objective {:.4f} ({}), {:.1f} s", rec->k, rec->objective,

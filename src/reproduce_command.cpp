@@ -397,6 +397,55 @@ std::pair<double, double> SymmetricRange(const std::vector<double>& values) {
 // ---------------------------------------------------------------------------------------------------
 // Table 1: cost of one gradient component
 
+// The accuracy guard of each low-order method (its baseline chart point against the full model's,
+// the fit quality), one line per method, as JSON rows too.
+Json AccuracyRows(Context& ctx, const std::string& heading,
+                  const std::vector<std::pair<GradientMethod, const QuicknessGradient*>>& grads) {
+  const GradientOptions go = ctx.MakeGradientOptions();
+  ctx.Print("\n  {} (guard: chart point within {:.0f} % in each coordinate; fits within {:.3g} dB and {:.3g} deg "
+            "over {:.3g}-{:.3g} rad/s):\n",
+            heading, 100 * go.max_chart_point_relative_error, go.max_fit_magnitude_error_db, go.max_fit_phase_error_deg,
+            go.fit.omega_min_rad_s, go.fit.emphasis_max_rad_s);
+  ctx.Print("    {:<6} {:>9} {:>9} {:>8} {:>8} {:>9} {:>8} {:>8}  {}\n", "method", "Δmin deg", "Q 1/s", "Δmin err",
+            "Q err", "fit ε", "fit dB", "fit deg", "guard");
+  Json rows = Json::array();
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  for (const auto& [m, g] : grads) {
+    if (m == GradientMethod::kFull || m == GradientMethod::kFullCentral) {
+      ctx.Print("    {:<6} {:>9.3f} {:>9.4f} {:>8} {:>8} {:>9} {:>8} {:>8}  {}\n", ToString(m), g->point.x * kDeg,
+                g->point.y, "-", "-", "-", "-", "-", "the reference (full nonlinear model)");
+      continue;
+    }
+    Json row = {{"method", std::string(ToString(m))}, {"guard_ok", g->accuracy && g->accuracy->ok && g->ok}};
+    if (!g->accuracy) {
+      ctx.Print("    {:<6} {:>9} {:>9} {:>8} {:>8} {:>9} {:>8} {:>8}  FAILED: {}\n", ToString(m), "-", "-", "-", "-",
+                "-", "-", "-", g->message);
+      row["reason"] = g->message;
+      rows.push_back(row);
+      continue;
+    }
+    const LowOrderAccuracy& a = *g->accuracy;
+    const bool fit = a.fit.has_value();
+    ctx.Print("    {:<6} {:>9.3f} {:>9.4f} {:>7.1f}% {:>7.1f}% {:>9} {:>8} {:>8}  {}\n", ToString(m),
+              a.low_order_point.x * kDeg, a.low_order_point.y, 100 * a.x_relative_error, 100 * a.y_relative_error,
+              fit ? fmt::format("{:.3g}", a.fit->epsilon) : "-", fit ? Fixed(a.worst_fit_magnitude_error_db, 2) : "-",
+              fit ? Fixed(a.worst_fit_phase_error_deg, 1) : "-",
+              g->ok ? "ok" : (g->low_order_failed ? "FAILED: " : "failed: ") + g->message);
+    row["low_order_point"] = {{"x_rad", a.low_order_point.x}, {"y_per_s", a.low_order_point.y}};
+    row["full_point"] = {{"x_rad", a.full_point.x}, {"y_per_s", a.full_point.y}};
+    row["x_relative_error"] = JNum(a.x_relative_error);
+    row["y_relative_error"] = JNum(a.y_relative_error);
+    if (fit) {
+      row["epsilon"] = JNum(a.fit->epsilon);
+      row["worst_fit_magnitude_error_db"] = JNum(a.worst_fit_magnitude_error_db);
+      row["worst_fit_phase_error_deg"] = JNum(a.worst_fit_phase_error_deg);
+    }
+    if (!g->ok) row["reason"] = g->message;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 void Table1(Context& ctx) {
   const Evaluation& base = ctx.Baseline();
   const int repeats = ctx.options.quick ? 1 : 3;
@@ -409,6 +458,7 @@ void Table1(Context& ctx) {
     double min_excl_ms = 0, max_excl_ms = 0;
   };
   std::vector<Row> rows;
+  std::vector<QuicknessGradient> firsts;
   for (GradientMethod m : kAllMethods) {
     ctx.Progress(fmt::format("table1: {} gradients", ToString(m)));
     Row row;
@@ -420,6 +470,7 @@ void Table1(Context& ctx) {
       const double t0 = ThreadCpuSeconds();
       const QuicknessGradient g = QuicknessConstraintGradient(set, kRollQuickness, m);
       const double total = ThreadCpuSeconds() - t0;
+      if (r == 0) firsts.push_back(g);
       if (!g.ok) {
         row.ok = false;
         row.message = g.message;
@@ -530,8 +581,14 @@ void Table1(Context& ctx) {
   for (const Row& r : rows) {
     if (!r.ok) ctx.Print("  {} failed: {}.\n", ToString(r.method), r.message);
   }
+  std::vector<std::pair<GradientMethod, const QuicknessGradient*>> acc;
+  for (const QuicknessGradient& g : firsts) {
+    if (g.method != GradientMethod::kFullCentral) acc.push_back({g.method, &g});
+  }
+  const Json jacc = AccuracyRows(ctx, "accuracy of each method's baseline model at the default design", acc);
   ctx.Write("table1.csv", csv.text());
   ctx.results["table1"] = {{"repeats", repeats},
+                           {"accuracy", jacc},
                            {"baseline_evaluation_cpu_ms", 1e3 * ctx.baseline_cpu_s()},
                            {"rows", jrows},
                            {"full_over_tf31", JNum(ratio)},
@@ -563,6 +620,15 @@ void Fig2(Context& ctx) {
   constexpr std::array<GradientMethod, 3> kFitMethods = {GradientMethod::kTf3, GradientMethod::kTf21,
                                                          GradientMethod::kTf31};
   std::vector<std::string> design_notes;
+  // The accuracy guard of each method at each design (0.1 % steps).
+  struct Guard {
+    int design = 0;
+    GradientMethod method = GradientMethod::kTf31;
+    bool ok = false;
+    std::optional<LowOrderAccuracy> accuracy;
+    std::string reason;
+  };
+  std::vector<Guard> guards;
   for (std::size_t k = 0; k < path.size(); ++k) {
     ctx.Progress(fmt::format("fig2: design {} of {}", k + 1, path.size()));
     const Evaluation ev = Evaluate(ctx.problem, path[k].design);
@@ -580,6 +646,7 @@ void Fig2(Context& ctx) {
           QuicknessConstraintGradient(set, kRollQuickness, GradientMethod::kFull);
       for (GradientMethod m : kLowOrderMethods) {
         const QuicknessGradient approx = QuicknessConstraintGradient(set, kRollQuickness, m);
+        if (h == steps[0]) guards.push_back({static_cast<int>(k), m, approx.ok, approx.accuracy, approx.message});
         for (int v : vars) {
           Item it;
           it.design = static_cast<int>(k);
@@ -753,6 +820,54 @@ void Fig2(Context& ctx) {
       }
     }
   }
+  // Each method's guard over the designs: its baseline chart point against the full model's.
+  Json jguard = Json::array();
+  {
+    const GradientOptions go = ctx.MakeGradientOptions();
+    ctx.Print("\n  accuracy of each method's baseline model at the {} designs (guard: chart point within {:.0f} %, fits "
+              "within {:.3g} dB / {:.3g} deg over {:.3g}-{:.3g} rad/s):\n",
+              path.size(), 100 * go.max_chart_point_relative_error, go.max_fit_magnitude_error_db,
+              go.max_fit_phase_error_deg, go.fit.omega_min_rad_s, go.fit.emphasis_max_rad_s);
+    ctx.Print("    {:<6} {:>6}  {:>17}  {:>17}  {:>8} {:>8}  {}\n", "method", "passed", "Δmin err max (at)",
+              "Q err max (at)", "fit dB", "fit deg", "failures");
+    for (GradientMethod m : kLowOrderMethods) {
+      int passed = 0, n = 0, at_x = -1, at_y = -1;
+      double ex = 0, ey = 0, db = 0, deg = 0;
+      bool fit = false;
+      std::vector<std::string> fails;
+      for (const Guard& gd : guards) {
+        if (gd.method != m) continue;
+        ++n;
+        passed += gd.ok ? 1 : 0;
+        if (!gd.ok) fails.push_back(fmt::format("design {}: {}", gd.design, gd.reason));
+        if (gd.accuracy) {
+          const LowOrderAccuracy& a = *gd.accuracy;
+          if (a.x_relative_error >= ex) ex = a.x_relative_error, at_x = gd.design;
+          if (a.y_relative_error >= ey) ey = a.y_relative_error, at_y = gd.design;
+          if (a.fit) {
+            fit = true;
+            db = std::max(db, a.worst_fit_magnitude_error_db);
+            deg = std::max(deg, a.worst_fit_phase_error_deg);
+          }
+        }
+        jguard.push_back({{"design", gd.design},
+                          {"method", std::string(ToString(m))},
+                          {"guard_ok", gd.ok},
+                          {"x_relative_error", gd.accuracy ? JNum(gd.accuracy->x_relative_error) : Json(nullptr)},
+                          {"y_relative_error", gd.accuracy ? JNum(gd.accuracy->y_relative_error) : Json(nullptr)},
+                          {"worst_fit_magnitude_error_db",
+                           gd.accuracy && gd.accuracy->fit ? JNum(gd.accuracy->worst_fit_magnitude_error_db) : Json(nullptr)},
+                          {"worst_fit_phase_error_deg",
+                           gd.accuracy && gd.accuracy->fit ? JNum(gd.accuracy->worst_fit_phase_error_deg) : Json(nullptr)},
+                          {"reason", gd.ok ? "" : gd.reason}});
+      }
+      ctx.Print("    {:<6} {:>6}  {:>17}  {:>17}  {:>8} {:>8}  {}\n", ToString(m), fmt::format("{}/{}", passed, n),
+                at_x >= 0 ? fmt::format("{:.1f} % ({})", 100 * ex, at_x) : "-",
+                at_y >= 0 ? fmt::format("{:.1f} % ({})", 100 * ey, at_y) : "-", fit ? Fixed(db, 2) : "-",
+                fit ? Fixed(deg, 1) : "-", fails.empty() ? "none" : fails.front());
+      for (std::size_t f = 1; f < fails.size(); ++f) ctx.Print("    {:<6} {:>66}  {}\n", "", "", fails[f]);
+    }
+  }
   // The verdict on the targets, from the numbers above.
   auto tf = [&](int v, double h) -> const Summary& {
     for (const Summary& s : sums) {
@@ -910,6 +1025,7 @@ void Fig2(Context& ctx) {
   Json jdesigns = Json::array();
   for (const auto& r : path) jdesigns.push_back(DesignToJson(r.design));
   ctx.results["fig2"] = {{"designs", jdesigns},
+                         {"accuracy", jguard},
                          {"summary", jsum},
                          {"x1_x5_signs_agree", signs},
                          {"x1_x5_within_50_percent", within50},
@@ -938,6 +1054,10 @@ void Fig3(Context& ctx) {
   for (GradientMethod m : kAllMethods) {
     ctx.Progress(fmt::format("fig3: {} gradient", ToString(m)));
     grads[m] = QuicknessConstraintGradient(set, kRollQuickness, m);
+  }
+  std::vector<std::pair<GradientMethod, const QuicknessGradient*>> acc;
+  for (GradientMethod m : kAllMethods) {
+    if (m != GradientMethod::kFullCentral) acc.push_back({m, &grads[m]});
   }
   const hq::ChartPoint p0 = base.roll_quickness.point;
   const double g0 = base.roll_quickness.distance.g;
@@ -979,6 +1099,7 @@ void Fig3(Context& ctx) {
       "model\n");
   ctx.Print("  baseline (default design, full model): ({:.3f} deg, {:.4f} 1/s), g = {:+.4f}\n",
             p0.x * xs, p0.y * ys, g0);
+  const Json jacc = AccuracyRows(ctx, "each method's own baseline point", acc);
   for (int v : vars) {
     for (double f : fractions) {
       const double dX = f * base.design[v];
@@ -1146,6 +1267,7 @@ void Fig3(Context& ctx) {
     }
   ctx.Write("fig3.svg", svg::Render(fig));
   ctx.results["fig3"] = {{"baseline", {{"x_deg", p0.x * xs}, {"y_per_s", p0.y * ys}, {"g", g0}}},
+                         {"accuracy", jacc},
                          {"rows", jrows}};
 }
 

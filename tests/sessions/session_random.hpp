@@ -125,6 +125,11 @@ inline IterationRecord RandomRecord(Rng& rng, int k) {
   r.gradient_evaluations = UniformInt(rng, 0, 100000);
   r.wall_time_s = Uniform(rng, 0.0, 1e5);
   r.note = RandomText(rng, 3);
+  if (Coin(rng, 0.3)) {
+    for (int i = UniformInt(rng, 1, 2); i > 0; --i)
+      r.fallbacks.push_back({Coin(rng) ? "roll quickness" : RandomText(rng, 2),
+                             Coin(rng) ? "ss4" : RandomText(rng, 1), RandomText(rng, 4)});
+  }
   return r;
 }
 

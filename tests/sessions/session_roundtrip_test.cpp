@@ -63,6 +63,36 @@ TEST(SessionRoundTrip, EveryFieldReachesTheFileAndComesBack) {
   }
 }
 
+// A record's gradient fallbacks (optional): written only when there are any, read back equal, and
+// a file without the key (every file written before it existed) loads with none.
+TEST(SessionRoundTrip, RecordFallbacksAreOptionalAndRoundTrip) {
+  Session s = MakePreset("bo105-hover");
+  IterationRecord r;
+  r.design = s.design;
+  r.phase = "effort";
+  s.history.push_back(r);
+  const std::string without = SerializeSession(s);
+  EXPECT_EQ(without.find("fallbacks"), std::string::npos);
+  EXPECT_TRUE(ParseSession(without, "old.json").session.history[0].fallbacks.empty());
+  s.history[0].fallbacks.push_back(
+      {"roll quickness", "ss4", "the baseline low-order model fails the accuracy guard: its Δ_min ..."});
+  const std::string with = SerializeSession(s);
+  EXPECT_NE(with.find("\"fallbacks\""), std::string::npos);
+  const Session back = ParseSession(with, "new.json").session;
+  ASSERT_EQ(back.history[0].fallbacks.size(), 1u);
+  EXPECT_EQ(back.history[0].fallbacks[0], s.history[0].fallbacks[0]);
+  EXPECT_EQ(SerializeSession(back), with);
+  // A malformed entry is one sentence naming its JSON path.
+  std::string bad = with;
+  bad.replace(bad.find("\"method\": \"ss4\""), 15, "\"method\": 4");
+  try {
+    ParseSession(bad, "bad.json");
+    FAIL() << "expected a FileError";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("history[0].fallbacks[0].method"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SessionRoundTrip, AwkwardDoublesAreExact) {
   Session s = MakePreset("bo105-hover");
   IterationRecord r;

@@ -58,5 +58,43 @@ TEST(ConstraintUnknown, PanelShowsItAsUnknownAndKeepsItInView) {
   }
 }
 
+
+// A quickness gradient that fell back from its low-order method to `full` in the step to the design
+// shown: the row's gradient column says "full*" and its detail the reason; other rows, and rows of
+// a record without fallbacks, are as before.
+TEST(ConstraintFallback, RowsShowTheFallbackOfTheRecord) {
+  const Evaluation ev = *testing::DefaultEvaluation();
+  Problem p;
+  p.charts = testing::BuiltInCharts();
+  OptimizerSettings st;
+  st.roll_quickness_gradient = st.pitch_quickness_gradient = GradientMethod::kSs4;
+  IterationRecord rec;
+  rec.fallbacks.push_back({"roll quickness", "ss4", "the baseline low-order model fails the accuracy guard"});
+  const auto rows = ConstraintRows(p, ev, st, &rec);
+  EXPECT_EQ(rows[kRollQuickness].gradient, "full*");
+  EXPECT_NE(rows[kRollQuickness].detail.find("ss4 failed, full gradient used: the baseline"), std::string::npos)
+      << rows[kRollQuickness].detail;
+  EXPECT_EQ(rows[kPitchQuickness].gradient, "ss4");
+  EXPECT_TRUE(rows[kPitchQuickness].fallback.empty());
+  const auto plain = ConstraintRows(p, ev, st, nullptr);
+  EXPECT_EQ(plain[kRollQuickness].gradient, "ss4");
+  // In the panel the marker is in the gradient column at every width, the reason where the detail
+  // column fits.
+  Snapshot s = testing::SyntheticSnapshot();
+  s.constraints[kRollQuickness].gradient = "full*";
+  s.constraints[kRollQuickness].detail = rows[kRollQuickness].detail;
+  for (const Size size : {Size{60, 20}, Size{120, 20}}) {
+    const std::string text = RenderPanel(PanelId::kConstraints, s, size, Frame::kBox).ToText();
+    std::istringstream lines(text);
+    std::string line, row;
+    while (std::getline(lines, line)) {
+      if (line.find("roll quick") != std::string::npos) row = line;
+    }
+    ASSERT_FALSE(row.empty()) << text;
+    EXPECT_NE(row.find("full*"), std::string::npos) << row;
+    if (size.w == 120) EXPECT_NE(row.find("ss4 failed"), std::string::npos) << row;
+  }
+}
+
 }  // namespace
 }  // namespace rotorhq::ui

@@ -182,7 +182,7 @@ TEST(LowOrderOverlay, CurvesAreTheGradientsModel) {
                              ExtremaFromSamples(ov->roll.t_s, ov->roll.rate_rad_s), 0.0);
     const LowOrderPoint lp =
         LowOrderChartPoint(ev->linearization.closed_loop, m, LegOf(kRollQuickness), p,
-                           GradientOptions{}, std::nullopt);
+                           GradientOptions{}, nullptr);
     ASSERT_TRUE(lp.ok) << lp.message;
     ASSERT_TRUE(q.quickness_per_s);
     // Same model, same input: the curves' sampled extrema (parabolic, O(dt^3)) agree with the
@@ -207,7 +207,7 @@ TEST(LowOrderOverlay, AModelThatCannotBeFormedIsANoteNotCurves) {
   ASSERT_TRUE(ov);
   const LowOrderPoint lp =
       LowOrderChartPoint(ev.linearization.closed_loop, GradientMethod::kSs4, LegOf(kRollQuickness),
-                         p, GradientOptions{}, std::nullopt);
+                         p, GradientOptions{}, nullptr);
   // The overlay draws no curves and says why.
   ASSERT_FALSE(lp.ok);
   EXPECT_TRUE(ov->roll.t_s.empty());

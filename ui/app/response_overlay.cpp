@@ -131,30 +131,19 @@ class LowOrderOverlay final : public ResponseOverlay {
         // curves.
         GradientOptions go;
         go.fit.weighting = weighting;
-        const LowOrderPoint lp = LowOrderChartPoint(cl, method, leg, problem, go, std::nullopt);
+        const LowOrderPoint lp = LowOrderChartPoint(cl, method, leg, problem, go, nullptr);
         if (!lp.transfer_function) {
           out.note = lp.message.empty() ? "no transfer-function fit" : lp.message;
           return out;
         }
         reduced = lp.transfer_function->ToStateSpace();  // outputs: attitude, its rate
       } else {
-        // Condensation onto the states of Eq. (11), of the model the gradient condenses
-        // (heading-free), with the swashplate control as a third output.
-        const auto [hf, map] = HeadingFreeModel(cl);
-        std::vector<int> keep;
-        for (int s : CondensationStates(method))
-          for (std::size_t j = 0; j < map.size(); ++j)
-            if (map[j] == s) keep.push_back(static_cast<int>(j));
+        // The condensation the gradient differences (CondenseClosedLoop with the baseline's split),
+        // with the swashplate control as a third output (the feed-forward acts on it directly).
         const int swash_out = kNumStates + (leg.input == kLateral ? 1 : 2);  // theta1c / theta1s
-        LinearModel three = hf;
-        three.C.resize(3, hf.NumStates());
-        three.C.row(0) = hf.C.row(leg.attitude);
-        three.C.row(1) = hf.C.row(leg.rate);
-        three.C.row(2) = hf.C.row(swash_out);
-        three.D = Eigen::MatrixXd::Zero(3, hf.NumInputs());
-        three.D.row(2) = hf.D.row(swash_out);  // the feed-forward acts on the swashplate directly
-        three.outputs.clear();
-        reduced = Condense(three, keep);
+        const double split = CondensationSplitRadius(
+            cl, method, GradientOptions{}.condensation_slow_below_rad_s);
+        reduced = CondenseClosedLoop(cl, method, {leg.attitude, leg.rate, swash_out}, split).model;
         input = leg.input;
         swash_row = 2;
       }

@@ -109,7 +109,8 @@ std::vector<DesignRow> DesignRows(const Workbench& wb, const Design& shown, cons
 }
 
 std::vector<ConstraintRow> ConstraintRows(const Problem& problem, const Evaluation& ev,
-                                          const OptimizerSettings& settings) {
+                                          const OptimizerSettings& settings,
+                                          const IterationRecord* record) {
   std::vector<ConstraintRow> rows;
   const ChartEvaluation* charts[4] = {&ev.roll_quickness, &ev.pitch_quickness,
                                       &ev.roll_bandwidth_chart, &ev.pitch_bandwidth_chart};
@@ -131,6 +132,14 @@ std::vector<ConstraintRow> ConstraintRows(const Problem& problem, const Evaluati
                                                        : settings.roll_quickness_gradient;
       // Bandwidth gradients are finite differences of the linearization (settings.hpp).
       r.gradient.assign(kind == ConstraintKind::kBandwidth ? std::string_view("fd") : ToString(gm));
+      if (record && kind == ConstraintKind::kQuickness) {
+        for (const GradientFallback& f : record->fallbacks) {
+          if (f.constraint != c.name) continue;
+          // The step to this design took the full gradient here: the low-order one failed.
+          r.gradient = "full*";
+          r.fallback = fmt::format("* {} failed, full gradient used: {}", f.method, f.reason);
+        }
+      }
       const ChartEvaluation& ce = *charts[std::min<std::size_t>(i, 3)];
       if (!ce.defined) {
         r.value_text = "undefined";
@@ -163,6 +172,8 @@ std::vector<ConstraintRow> ConstraintRows(const Problem& problem, const Evaluati
       r.value_text =
           c.known ? fmt::format("Re λ {} 1/s", FormatFixed(c.value - margin, 3)) : "unknown";
     }
+    // The fallback first: it is what the user must not miss when the detail is cut to the width.
+    if (!r.fallback.empty()) r.detail = r.fallback + (r.detail.empty() ? "" : "; " + r.detail);
     rows.push_back(std::move(r));
   }
   return rows;
@@ -252,7 +263,19 @@ Snapshot BuildSnapshot(const SnapshotSources& src) {
   s.compact_side = view.compact_side;
 
   if (ev) {
-    s.constraints = ConstraintRows(problem, *ev, doc.settings);
+    // The record of the design shown (browsed, or the newest one of the current design).
+    const IterationRecord* record = nullptr;
+    if (view.history_cursor) {
+      record = &doc.history[static_cast<std::size_t>(*view.history_cursor)];
+    } else {
+      for (auto it = doc.history.rbegin(); it != doc.history.rend(); ++it) {
+        if (it->design == src.shown_design) {
+          record = &*it;
+          break;
+        }
+      }
+    }
+    s.constraints = ConstraintRows(problem, *ev, doc.settings, record);
     s.summary.evaluated = true;
     s.summary.objective = ev->objective();
     s.summary.control_effort = ev->control_effort;

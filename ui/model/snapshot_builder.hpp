@@ -60,9 +60,12 @@ Snapshot BuildSnapshot(const SnapshotSources& src);
 /// The design rows of `shown` (values) against the document's initial design, bounds and steps.
 std::vector<DesignRow> DesignRows(const Workbench& wb, const Design& shown, const Evaluation* ev);
 
-/// The constraint rows of an evaluation.
+/// The constraint rows of an evaluation. `record`, when given, is the history record of the design
+/// shown: a quickness constraint whose gradient fell back from its low-order method to `full` in
+/// the step that produced it (IterationRecord::fallbacks) shows "full*" and the reason.
 std::vector<ConstraintRow> ConstraintRows(const Problem& problem, const Evaluation& ev,
-                                          const OptimizerSettings& settings);
+                                          const OptimizerSettings& settings,
+                                          const IterationRecord* record = nullptr);
 
 /// The time history of manoeuvre 0 (roll) or 1 (pitch), with the overlay when given.
 TimeHistoryView TimeHistory(const Problem& problem, const Evaluation& ev, int maneuver,

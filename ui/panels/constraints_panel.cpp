@@ -43,7 +43,12 @@ void DrawConstraintsPanel(const Snapshot& s, CellView view, Frame frame) {
   int w_value = wide ? value_width : 0;
   int w_name = name_width(long_names);
   const int w_margin = wide ? 8 : 7, w_level = wide ? 5 : 2;
-  const int w_grad_min = 4;  // "grad", "full", "tf21"
+  // "grad", "full", "tf21"; "full*" (a fallback from a low-order method) is never cut.
+  int w_grad_min = 4;
+  for (const auto& c : s.constraints) {
+    if (c.gradient.find('*') != std::string::npos)
+      w_grad_min = std::max(w_grad_min, TextWidth(c.gradient));
+  }
   auto needed = [&] {
     return 2 + w_name + 1 + (w_value ? w_value + 1 : 0) + w_margin + 1 + w_level + 1 + w_grad_min;
   };

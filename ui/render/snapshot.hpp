@@ -61,6 +61,9 @@ struct ConstraintRow {
   std::optional<int> level;  ///< ADS-33 level of chart constraints
   std::string gradient;      ///< how its gradient is computed, e.g. "tf3", "fd"
   std::string detail;  ///< physical values: "(19.7 deg, 2.93 1/s)", the mode's eigenvalue, ...
+  /// A quickness gradient that fell back to `full` in the step to this design: why (also at the end
+  /// of `detail`); empty otherwise.
+  std::string fallback;
 };
 
 /// Objective and feasibility of the design shown.
