@@ -52,9 +52,11 @@ void BM_ComponentLowOrder(benchmark::State& state) {
   state.SetLabel(std::string(ToString(method)));
   GradientOptions o;
   const QuicknessLeg leg = LegOf(kRollQuickness);
-  const LowOrderPoint base = LowOrderChartPoint(s.base.linearization.closed_loop, method, leg, s.problem, o, nullptr);
+  const LowOrderPoint base =
+      LowOrderChartPoint(s.base.linearization.closed_loop, method, leg, s.problem, o, nullptr);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(LowOrderChartPoint(s.perturbed_lin.closed_loop, method, leg, s.problem, o, &base));
+    benchmark::DoNotOptimize(
+        LowOrderChartPoint(s.perturbed_lin.closed_loop, method, leg, s.problem, o, &base));
   }
 }
 BENCHMARK(BM_ComponentLowOrder)

@@ -700,7 +700,8 @@ IterationRecord ReadRecord(const Reader& r, const Pointer& p) {
       r.Fail(fp, fmt::format("must be an array of gradient fallbacks, not {}", JsonTypeName(f)));
     }
     if (f.size() > kMaxFallbacks) {
-      r.Fail(fp, fmt::format("has {} entries, more than the {} a record can hold", f.size(), kMaxFallbacks));
+      r.Fail(fp, fmt::format("has {} entries, more than the {} a record can hold", f.size(),
+                             kMaxFallbacks));
     }
     for (std::size_t i = 0; i < f.size(); ++i) {
       r.Object(fp / i, {kFallbackKeys.begin(), kFallbackKeys.end()});

@@ -77,7 +77,8 @@ Json AccuracyToJson(const LowOrderAccuracy& a, const GradientOptions& go) {
   return j;
 }
 
-Json QuicknessGradientToJson(const QuicknessGradient& g, const Design& d, const GradientOptions& go) {
+Json QuicknessGradientToJson(const QuicknessGradient& g, const Design& d,
+                             const GradientOptions& go) {
   Json j;
   j["method"] = std::string(ToString(g.method));
   j["method_description"] = std::string(Describe(g.method));
@@ -198,15 +199,19 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
   }
   if (g.accuracy) {
     const LowOrderAccuracy& a = *g.accuracy;
-    fmt::print("  accuracy guard {}: chart point off by {:.1f} % (Δ_min) and {:.1f} % (quickness), limit {:.0f} %{}\n",
-               a.ok ? "passed" : "FAILED", 100 * a.x_relative_error, 100 * a.y_relative_error,
-               100 * go.max_chart_point_relative_error,
-               a.fit ? fmt::format("; fits: ε {:.3g}, worst {:.2f} dB / {:.1f} deg in {:.3g}-{:.3g} rad/s (limits {:.3g} dB, "
-                                   "{:.3g} deg)",
-                                   a.fit->epsilon, a.worst_fit_magnitude_error_db, a.worst_fit_phase_error_deg,
-                                   go.fit.omega_min_rad_s, go.fit.emphasis_max_rad_s, go.max_fit_magnitude_error_db,
-                                   go.max_fit_phase_error_deg)
-                     : "");
+    fmt::print(
+        "  accuracy guard {}: chart point off by {:.1f} % (Δ_min) and {:.1f} % (quickness), limit "
+        "{:.0f} %{}\n",
+        a.ok ? "passed" : "FAILED", 100 * a.x_relative_error, 100 * a.y_relative_error,
+        100 * go.max_chart_point_relative_error,
+        a.fit ? fmt::format("; fits: ε {:.3g}, worst {:.2f} dB / {:.1f} deg in {:.3g}-{:.3g} rad/s "
+                            "(limits {:.3g} dB, "
+                            "{:.3g} deg)",
+                            a.fit->epsilon, a.worst_fit_magnitude_error_db,
+                            a.worst_fit_phase_error_deg, go.fit.omega_min_rad_s,
+                            go.fit.emphasis_max_rad_s, go.max_fit_magnitude_error_db,
+                            go.max_fit_phase_error_deg)
+              : "");
   }
   if (!g.message.empty()) fmt::print("  {}\n", g.message);
   fmt::print("\n  {:<8} {:>13} {:>12} {:>13} {:>13} {:>10} {:>10}  {}\n", "X", "dg/dX", "X dg/dX", "dx/dX deg", "dy/dX 1/s",

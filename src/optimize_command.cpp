@@ -46,7 +46,9 @@ Json RecordToJson(const IterationRecord& r) {
   if (!r.note.empty()) j["note"] = r.note;
   if (!r.fallbacks.empty()) {
     j["fallbacks"] = Json::array();
-    for (const auto& f : r.fallbacks) j["fallbacks"].push_back({{"constraint", f.constraint}, {"method", f.method}, {"reason", f.reason}});
+    for (const auto& f : r.fallbacks)
+      j["fallbacks"].push_back(
+          {{"constraint", f.constraint}, {"method", f.method}, {"reason", f.reason}});
   }
   return j;
 }
@@ -231,7 +233,8 @@ int RunOptimize(const OptimizeOptions& o, const ProblemOptions& po) {
                  rec->feasible ? "effort    " : "violations", rec->objective, max_g,
                  rec->feasible ? "feasible  " : "INFEASIBLE", rec->wall_time_s, rec->note.empty() ? "" : "  (" + rec->note + ")");
       for (const auto& f : rec->fallbacks) {
-        fmt::print("                  {} gradient: full instead of {} ({})\n", f.constraint, f.method, f.reason);
+        fmt::print("                  {} gradient: full instead of {} ({})\n", f.constraint,
+                   f.method, f.reason);
       }
       std::fflush(stdout);
     } else if (tty) {

@@ -402,33 +402,39 @@ std::pair<double, double> SymmetricRange(const std::vector<double>& values) {
 Json AccuracyRows(Context& ctx, const std::string& heading,
                   const std::vector<std::pair<GradientMethod, const QuicknessGradient*>>& grads) {
   const GradientOptions go = ctx.MakeGradientOptions();
-  ctx.Print("\n  {} (guard: chart point within {:.0f} % in each coordinate; fits within {:.3g} dB and {:.3g} deg "
-            "over {:.3g}-{:.3g} rad/s):\n",
-            heading, 100 * go.max_chart_point_relative_error, go.max_fit_magnitude_error_db, go.max_fit_phase_error_deg,
-            go.fit.omega_min_rad_s, go.fit.emphasis_max_rad_s);
-  ctx.Print("    {:<6} {:>9} {:>9} {:>8} {:>8} {:>9} {:>8} {:>8}  {}\n", "method", "Δmin deg", "Q 1/s", "Δmin err",
-            "Q err", "fit ε", "fit dB", "fit deg", "guard");
+  ctx.Print(
+      "\n  {} (guard: chart point within {:.0f} % in each coordinate; fits within {:.3g} dB and "
+      "{:.3g} deg "
+      "over {:.3g}-{:.3g} rad/s):\n",
+      heading, 100 * go.max_chart_point_relative_error, go.max_fit_magnitude_error_db,
+      go.max_fit_phase_error_deg, go.fit.omega_min_rad_s, go.fit.emphasis_max_rad_s);
+  ctx.Print("    {:<6} {:>9} {:>9} {:>8} {:>8} {:>9} {:>8} {:>8}  {}\n", "method", "Δmin deg",
+            "Q 1/s", "Δmin err", "Q err", "fit ε", "fit dB", "fit deg", "guard");
   Json rows = Json::array();
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
   for (const auto& [m, g] : grads) {
     if (m == GradientMethod::kFull || m == GradientMethod::kFullCentral) {
-      ctx.Print("    {:<6} {:>9.3f} {:>9.4f} {:>8} {:>8} {:>9} {:>8} {:>8}  {}\n", ToString(m), g->point.x * kDeg,
-                g->point.y, "-", "-", "-", "-", "-", "the reference (full nonlinear model)");
+      ctx.Print("    {:<6} {:>9.3f} {:>9.4f} {:>8} {:>8} {:>9} {:>8} {:>8}  {}\n", ToString(m),
+                g->point.x * kDeg, g->point.y, "-", "-", "-", "-", "-",
+                "the reference (full nonlinear model)");
       continue;
     }
-    Json row = {{"method", std::string(ToString(m))}, {"guard_ok", g->accuracy && g->accuracy->ok && g->ok}};
+    Json row = {{"method", std::string(ToString(m))},
+                {"guard_ok", g->accuracy && g->accuracy->ok && g->ok}};
     if (!g->accuracy) {
-      ctx.Print("    {:<6} {:>9} {:>9} {:>8} {:>8} {:>9} {:>8} {:>8}  FAILED: {}\n", ToString(m), "-", "-", "-", "-",
-                "-", "-", "-", g->message);
+      ctx.Print("    {:<6} {:>9} {:>9} {:>8} {:>8} {:>9} {:>8} {:>8}  FAILED: {}\n", ToString(m),
+                "-", "-", "-", "-", "-", "-", "-", g->message);
       row["reason"] = g->message;
       rows.push_back(row);
       continue;
     }
     const LowOrderAccuracy& a = *g->accuracy;
     const bool fit = a.fit.has_value();
-    ctx.Print("    {:<6} {:>9.3f} {:>9.4f} {:>7.1f}% {:>7.1f}% {:>9} {:>8} {:>8}  {}\n", ToString(m),
-              a.low_order_point.x * kDeg, a.low_order_point.y, 100 * a.x_relative_error, 100 * a.y_relative_error,
-              fit ? fmt::format("{:.3g}", a.fit->epsilon) : "-", fit ? Fixed(a.worst_fit_magnitude_error_db, 2) : "-",
+    ctx.Print("    {:<6} {:>9.3f} {:>9.4f} {:>7.1f}% {:>7.1f}% {:>9} {:>8} {:>8}  {}\n",
+              ToString(m), a.low_order_point.x * kDeg, a.low_order_point.y,
+              100 * a.x_relative_error, 100 * a.y_relative_error,
+              fit ? fmt::format("{:.3g}", a.fit->epsilon) : "-",
+              fit ? Fixed(a.worst_fit_magnitude_error_db, 2) : "-",
               fit ? Fixed(a.worst_fit_phase_error_deg, 1) : "-",
               g->ok ? "ok" : (g->low_order_failed ? "FAILED: " : "failed: ") + g->message);
     row["low_order_point"] = {{"x_rad", a.low_order_point.x}, {"y_per_s", a.low_order_point.y}};
@@ -585,7 +591,8 @@ void Table1(Context& ctx) {
   for (const QuicknessGradient& g : firsts) {
     if (g.method != GradientMethod::kFullCentral) acc.push_back({g.method, &g});
   }
-  const Json jacc = AccuracyRows(ctx, "accuracy of each method's baseline model at the default design", acc);
+  const Json jacc =
+      AccuracyRows(ctx, "accuracy of each method's baseline model at the default design", acc);
   ctx.Write("table1.csv", csv.text());
   ctx.results["table1"] = {{"repeats", repeats},
                            {"accuracy", jacc},
@@ -646,7 +653,8 @@ void Fig2(Context& ctx) {
           QuicknessConstraintGradient(set, kRollQuickness, GradientMethod::kFull);
       for (GradientMethod m : kLowOrderMethods) {
         const QuicknessGradient approx = QuicknessConstraintGradient(set, kRollQuickness, m);
-        if (h == steps[0]) guards.push_back({static_cast<int>(k), m, approx.ok, approx.accuracy, approx.message});
+        if (h == steps[0])
+          guards.push_back({static_cast<int>(k), m, approx.ok, approx.accuracy, approx.message});
         for (int v : vars) {
           Item it;
           it.design = static_cast<int>(k);
@@ -824,12 +832,14 @@ void Fig2(Context& ctx) {
   Json jguard = Json::array();
   {
     const GradientOptions go = ctx.MakeGradientOptions();
-    ctx.Print("\n  accuracy of each method's baseline model at the {} designs (guard: chart point within {:.0f} %, fits "
-              "within {:.3g} dB / {:.3g} deg over {:.3g}-{:.3g} rad/s):\n",
-              path.size(), 100 * go.max_chart_point_relative_error, go.max_fit_magnitude_error_db,
-              go.max_fit_phase_error_deg, go.fit.omega_min_rad_s, go.fit.emphasis_max_rad_s);
-    ctx.Print("    {:<6} {:>6}  {:>17}  {:>17}  {:>8} {:>8}  {}\n", "method", "passed", "Δmin err max (at)",
-              "Q err max (at)", "fit dB", "fit deg", "failures");
+    ctx.Print(
+        "\n  accuracy of each method's baseline model at the {} designs (guard: chart point within "
+        "{:.0f} %, fits "
+        "within {:.3g} dB / {:.3g} deg over {:.3g}-{:.3g} rad/s):\n",
+        path.size(), 100 * go.max_chart_point_relative_error, go.max_fit_magnitude_error_db,
+        go.max_fit_phase_error_deg, go.fit.omega_min_rad_s, go.fit.emphasis_max_rad_s);
+    ctx.Print("    {:<6} {:>6}  {:>17}  {:>17}  {:>8} {:>8}  {}\n", "method", "passed",
+              "Δmin err max (at)", "Q err max (at)", "fit dB", "fit deg", "failures");
     for (GradientMethod m : kLowOrderMethods) {
       int passed = 0, n = 0, at_x = -1, at_y = -1;
       double ex = 0, ey = 0, db = 0, deg = 0;
@@ -850,22 +860,30 @@ void Fig2(Context& ctx) {
             deg = std::max(deg, a.worst_fit_phase_error_deg);
           }
         }
-        jguard.push_back({{"design", gd.design},
-                          {"method", std::string(ToString(m))},
-                          {"guard_ok", gd.ok},
-                          {"x_relative_error", gd.accuracy ? JNum(gd.accuracy->x_relative_error) : Json(nullptr)},
-                          {"y_relative_error", gd.accuracy ? JNum(gd.accuracy->y_relative_error) : Json(nullptr)},
-                          {"worst_fit_magnitude_error_db",
-                           gd.accuracy && gd.accuracy->fit ? JNum(gd.accuracy->worst_fit_magnitude_error_db) : Json(nullptr)},
-                          {"worst_fit_phase_error_deg",
-                           gd.accuracy && gd.accuracy->fit ? JNum(gd.accuracy->worst_fit_phase_error_deg) : Json(nullptr)},
-                          {"reason", gd.ok ? "" : gd.reason}});
+        jguard.push_back(
+            {{"design", gd.design},
+             {"method", std::string(ToString(m))},
+             {"guard_ok", gd.ok},
+             {"x_relative_error",
+              gd.accuracy ? JNum(gd.accuracy->x_relative_error) : Json(nullptr)},
+             {"y_relative_error",
+              gd.accuracy ? JNum(gd.accuracy->y_relative_error) : Json(nullptr)},
+             {"worst_fit_magnitude_error_db", gd.accuracy && gd.accuracy->fit
+                                                  ? JNum(gd.accuracy->worst_fit_magnitude_error_db)
+                                                  : Json(nullptr)},
+             {"worst_fit_phase_error_deg", gd.accuracy && gd.accuracy->fit
+                                               ? JNum(gd.accuracy->worst_fit_phase_error_deg)
+                                               : Json(nullptr)},
+             {"reason", gd.ok ? "" : gd.reason}});
       }
-      ctx.Print("    {:<6} {:>6}  {:>17}  {:>17}  {:>8} {:>8}  {}\n", ToString(m), fmt::format("{}/{}", passed, n),
+      ctx.Print("    {:<6} {:>6}  {:>17}  {:>17}  {:>8} {:>8}  {}\n", ToString(m),
+                fmt::format("{}/{}", passed, n),
                 at_x >= 0 ? fmt::format("{:.1f} % ({})", 100 * ex, at_x) : "-",
-                at_y >= 0 ? fmt::format("{:.1f} % ({})", 100 * ey, at_y) : "-", fit ? Fixed(db, 2) : "-",
-                fit ? Fixed(deg, 1) : "-", fails.empty() ? "none" : fails.front());
-      for (std::size_t f = 1; f < fails.size(); ++f) ctx.Print("    {:<6} {:>66}  {}\n", "", "", fails[f]);
+                at_y >= 0 ? fmt::format("{:.1f} % ({})", 100 * ey, at_y) : "-",
+                fit ? Fixed(db, 2) : "-", fit ? Fixed(deg, 1) : "-",
+                fails.empty() ? "none" : fails.front());
+      for (std::size_t f = 1; f < fails.size(); ++f)
+        ctx.Print("    {:<6} {:>66}  {}\n", "", "", fails[f]);
     }
   }
   // The verdict on the targets, from the numbers above.

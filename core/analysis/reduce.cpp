@@ -126,7 +126,8 @@ Eigen::MatrixXd FastProjector(const Eigen::MatrixXd& a, double radius) {
   const Eigen::MatrixXd p = 0.5 * (identity + x);
   // A projector whose square is not itself: the iteration did not settle (an eigenvalue is too
   // close to the circle for the split to mean anything).
-  if (!converged || (p * p - p).lpNorm<1>() > 1e-8 * std::max(1.0, p.lpNorm<1>())) throw on_circle();
+  if (!converged || (p * p - p).lpNorm<1>() > 1e-8 * std::max(1.0, p.lpNorm<1>()))
+    throw on_circle();
   return p;
 }
 

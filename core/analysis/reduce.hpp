@@ -27,11 +27,11 @@ LinearModel Condense(const LinearModel& model, const std::vector<int>& keep_indi
 /// A condensation that residualizes only the fast part of the removed states and holds the slow
 /// part at trim (CondenseTwoTimeScale).
 struct TwoTimeScaleCondensation {
-  LinearModel model;               ///< states: keep_indices, in the given order
-  double split_radius_rad_s = 0;   ///< |lambda| dividing slow from fast; 0: none held
+  LinearModel model;              ///< states: keep_indices, in the given order
+  double split_radius_rad_s = 0;  ///< |lambda| dividing slow from fast; 0: none held
   /// Eigenvalues of A_CC held at trim (|lambda| < split radius), 1/s; complex pairs both listed.
   std::vector<std::complex<double>> slow_eigenvalues;
-  int residualized_modes = 0;      ///< eigenvalues of A_CC residualized (Eq. (9))
+  int residualized_modes = 0;  ///< eigenvalues of A_CC residualized (Eq. (9))
 };
 
 /// Condenses onto `keep_indices` in two time scales. The removed block's eigenvalues with

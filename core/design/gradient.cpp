@@ -248,18 +248,20 @@ std::vector<int> HeadingFreeIndices(const std::vector<int>& map, const std::vect
 // command-model states that only the pilot drives. These are found as the largest set of command
 // states whose rows of A involve no state outside the set (the heading error psi_m - psi, driven by
 // r, is not one of them).
-std::vector<int> KeptStates(const LinearModel& hf, const std::vector<int>& map, GradientMethod method,
-                            int* command_states) {
+std::vector<int> KeptStates(const LinearModel& hf, const std::vector<int>& map,
+                            GradientMethod method, int* command_states) {
   std::vector<int> keep = HeadingFreeIndices(map, CondensationStates(method));
   *command_states = 0;
   if (method != GradientMethod::kSs4) return keep;
-  std::vector<int> cmd = HeadingFreeIndices(map, {kPhiCmd, kPCmd, kThetaCmd, kQCmd, kPsiCmd, kRCmd});
+  std::vector<int> cmd =
+      HeadingFreeIndices(map, {kPhiCmd, kPCmd, kThetaCmd, kQCmd, kPsiCmd, kRCmd});
   for (bool changed = true; changed;) {
     changed = false;
     for (std::size_t a = 0; a < cmd.size(); ++a) {
       const int i = cmd[a];
       for (Eigen::Index j = 0; j < hf.A.cols(); ++j) {
-        if (hf.A(i, j) != 0.0 && std::find(cmd.begin(), cmd.end(), static_cast<int>(j)) == cmd.end()) {
+        if (hf.A(i, j) != 0.0 &&
+            std::find(cmd.begin(), cmd.end(), static_cast<int>(j)) == cmd.end()) {
           cmd.erase(cmd.begin() + static_cast<std::ptrdiff_t>(a));
           changed = true;
           break;
@@ -275,14 +277,15 @@ std::vector<int> KeptStates(const LinearModel& hf, const std::vector<int>& map, 
 
 }  // namespace
 
-double CondensationSplitRadius(const LinearModel& cl, GradientMethod method, double slow_below_rad_s) {
+double CondensationSplitRadius(const LinearModel& cl, GradientMethod method,
+                               double slow_below_rad_s) {
   const auto [hf, map] = HeadingFreeModel(cl);
   int command_states = 0;
   return SlowModeSplitRadius(hf, KeptStates(hf, map, method, &command_states), slow_below_rad_s);
 }
 
-CondensedClosedLoop CondenseClosedLoop(const LinearModel& cl, GradientMethod method, const std::vector<int>& outputs,
-                                       double split_radius_rad_s) {
+CondensedClosedLoop CondenseClosedLoop(const LinearModel& cl, GradientMethod method,
+                                       const std::vector<int>& outputs, double split_radius_rad_s) {
   const auto [hf, map] = HeadingFreeModel(cl);
   CondensedClosedLoop out;
   const std::vector<int> keep = KeptStates(hf, map, method, &out.command_model_states);
@@ -299,26 +302,28 @@ CondensedClosedLoop CondenseClosedLoop(const LinearModel& cl, GradientMethod met
   out.model = out.condensation.model;
   const auto& c = out.condensation;
   std::string kept = out.command_model_states > 0
-                         ? fmt::format("{} aircraft states + the {}-state command model (exact)", out.aircraft_states,
-                                       out.command_model_states)
+                         ? fmt::format("{} aircraft states + the {}-state command model (exact)",
+                                       out.aircraft_states, out.command_model_states)
                          : fmt::format("{} states", out.aircraft_states);
   std::string slow;
   if (!c.slow_eigenvalues.empty()) {
     std::vector<std::string> ev;
     for (const auto& l : c.slow_eigenvalues) {
       if (l.imag() < 0) continue;  // one of each pair
-      ev.push_back(l.imag() > 0 ? fmt::format("{:.3g}±{:.3g}j", l.real(), l.imag()) : fmt::format("{:.3g}", l.real()));
+      ev.push_back(l.imag() > 0 ? fmt::format("{:.3g}±{:.3g}j", l.real(), l.imag())
+                                : fmt::format("{:.3g}", l.real()));
     }
-    slow = fmt::format("; {} slow mode(s) held at trim (|λ| < {:.3g} 1/s: {})", c.slow_eigenvalues.size(),
-                       c.split_radius_rad_s, fmt::join(ev, ", "));
+    slow = fmt::format("; {} slow mode(s) held at trim (|λ| < {:.3g} 1/s: {})",
+                       c.slow_eigenvalues.size(), c.split_radius_rad_s, fmt::join(ev, ", "));
   }
-  out.description = fmt::format("{} of {} kept{}, {} residualized (Eq. 9)", kept, hf.NumStates(), slow,
-                                c.residualized_modes);
+  out.description = fmt::format("{} of {} kept{}, {} residualized (Eq. 9)", kept, hf.NumStates(),
+                                slow, c.residualized_modes);
   return out;
 }
 
-LowOrderPoint LowOrderChartPoint(const LinearModel& cl, GradientMethod method, const QuicknessLeg& leg,
-                                 const Problem& problem, const GradientOptions& o, const LowOrderPoint* baseline) {
+LowOrderPoint LowOrderChartPoint(const LinearModel& cl, GradientMethod method,
+                                 const QuicknessLeg& leg, const Problem& problem,
+                                 const GradientOptions& o, const LowOrderPoint* baseline) {
   LowOrderPoint out;
   const ManeuverSettings& ms = problem.settings.maneuvers;
   const double amp = leg.input == kLateral ? ms.roll_amplitude_rad : ms.pitch_amplitude_rad;
@@ -352,15 +357,17 @@ LowOrderPoint LowOrderChartPoint(const LinearModel& cl, GradientMethod method, c
       }
       out.transfer_function = fit.model;
       const auto& tf = fit.model;
-      out.description = fmt::format("k {:.4g}, z {:.4g}, p {:.4g}, zeta {:.4g}, wn {:.4g}", tf.gain, tf.zero_rad_s,
-                                    tf.pole_rad_s, tf.zeta, tf.omega_n_rad_s);
+      out.description = fmt::format("k {:.4g}, z {:.4g}, p {:.4g}, zeta {:.4g}, wn {:.4g}", tf.gain,
+                                    tf.zero_rad_s, tf.pole_rad_s, tf.zeta, tf.omega_n_rad_s);
       reduced = fit.model.ToStateSpace();
       input = 0;
     } else {
       // The baseline decides which modes are slow; its perturbed designs reuse the split.
-      out.split_radius_rad_s = baseline ? baseline->split_radius_rad_s
-                                        : CondensationSplitRadius(cl, method, o.condensation_slow_below_rad_s);
-      const CondensedClosedLoop c = CondenseClosedLoop(cl, method, {leg.attitude, leg.rate}, out.split_radius_rad_s);
+      out.split_radius_rad_s =
+          baseline ? baseline->split_radius_rad_s
+                   : CondensationSplitRadius(cl, method, o.condensation_slow_below_rad_s);
+      const CondensedClosedLoop c =
+          CondenseClosedLoop(cl, method, {leg.attitude, leg.rate}, out.split_radius_rad_s);
       reduced = c.model;
       out.description = c.description;
     }
@@ -385,7 +392,8 @@ LowOrderPoint LowOrderChartPoint(const LinearModel& cl, GradientMethod method, c
 }
 
 LowOrderAccuracy JudgeLowOrderAccuracy(const hq::ChartPoint& full, const LowOrderPoint& low,
-                                       const std::vector<FitQuality>& fits, const GradientOptions& o) {
+                                       const std::vector<FitQuality>& fits,
+                                       const GradientOptions& o) {
   LowOrderAccuracy a;
   a.full_point = full;
   a.low_order_point = low.point;
@@ -394,33 +402,40 @@ LowOrderAccuracy JudgeLowOrderAccuracy(const hq::ChartPoint& full, const LowOrde
   a.x_relative_error = rel(low.point.x, full.x);
   a.y_relative_error = rel(low.point.y, full.y);
   for (const FitQuality& f : fits) {
-    a.worst_fit_magnitude_error_db = std::max(a.worst_fit_magnitude_error_db, f.worst_in_band_magnitude_error_db);
-    a.worst_fit_phase_error_deg = std::max(a.worst_fit_phase_error_deg, f.worst_in_band_phase_error_deg);
+    a.worst_fit_magnitude_error_db =
+        std::max(a.worst_fit_magnitude_error_db, f.worst_in_band_magnitude_error_db);
+    a.worst_fit_phase_error_deg =
+        std::max(a.worst_fit_phase_error_deg, f.worst_in_band_phase_error_deg);
   }
   std::vector<std::string> why;
   if (!(a.x_relative_error <= o.max_chart_point_relative_error)) {
-    why.push_back(fmt::format("its Δ_min {:.4g} rad is {:.0f} % from the full model's {:.4g} rad", low.point.x,
-                              100 * a.x_relative_error, full.x));
+    why.push_back(fmt::format("its Δ_min {:.4g} rad is {:.0f} % from the full model's {:.4g} rad",
+                              low.point.x, 100 * a.x_relative_error, full.x));
   }
   if (!(a.y_relative_error <= o.max_chart_point_relative_error)) {
-    why.push_back(fmt::format("its quickness {:.4g} 1/s is {:.0f} % from the full model's {:.4g} 1/s", low.point.y,
-                              100 * a.y_relative_error, full.y));
+    why.push_back(
+        fmt::format("its quickness {:.4g} 1/s is {:.0f} % from the full model's {:.4g} 1/s",
+                    low.point.y, 100 * a.y_relative_error, full.y));
   }
   if (!why.empty()) {
     why.back() += fmt::format(" (limit {:.0f} %)", 100 * o.max_chart_point_relative_error);
   }
   if (!(a.worst_fit_magnitude_error_db <= o.max_fit_magnitude_error_db)) {
-    why.push_back(fmt::format("a fit misses the magnitude by {:.1f} dB in {:.3g}-{:.3g} rad/s (limit {:.3g} dB)",
-                              a.worst_fit_magnitude_error_db, o.fit.omega_min_rad_s, o.fit.emphasis_max_rad_s,
-                              o.max_fit_magnitude_error_db));
+    why.push_back(fmt::format(
+        "a fit misses the magnitude by {:.1f} dB in {:.3g}-{:.3g} rad/s (limit {:.3g} dB)",
+        a.worst_fit_magnitude_error_db, o.fit.omega_min_rad_s, o.fit.emphasis_max_rad_s,
+        o.max_fit_magnitude_error_db));
   }
   if (!(a.worst_fit_phase_error_deg <= o.max_fit_phase_error_deg)) {
-    why.push_back(fmt::format("a fit misses the phase by {:.1f} deg in {:.3g}-{:.3g} rad/s (limit {:.3g} deg)",
-                              a.worst_fit_phase_error_deg, o.fit.omega_min_rad_s, o.fit.emphasis_max_rad_s,
-                              o.max_fit_phase_error_deg));
+    why.push_back(fmt::format(
+        "a fit misses the phase by {:.1f} deg in {:.3g}-{:.3g} rad/s (limit {:.3g} deg)",
+        a.worst_fit_phase_error_deg, o.fit.omega_min_rad_s, o.fit.emphasis_max_rad_s,
+        o.max_fit_phase_error_deg));
   }
   a.ok = why.empty();
-  if (!a.ok) a.reason = fmt::format("the baseline low-order model fails the accuracy guard: {}", fmt::join(why, "; "));
+  if (!a.ok)
+    a.reason = fmt::format("the baseline low-order model fails the accuracy guard: {}",
+                           fmt::join(why, "; "));
   return a;
 }
 
@@ -459,7 +474,8 @@ QuicknessGradient QuicknessConstraintGradient(PerturbationSet& set, int constrai
   LowOrderPoint low_base;
   if (IsLowOrder(method)) {
     const double t0 = ThreadCpuSeconds();
-    low_base = LowOrderChartPoint(base.linearization.closed_loop, method, leg, set.problem(), o, nullptr);
+    low_base =
+        LowOrderChartPoint(base.linearization.closed_loop, method, leg, set.problem(), o, nullptr);
     g.baseline_seconds = ThreadCpuSeconds() - t0;
     g.baseline_fit = low_base.fit;
     g.low_order_description = low_base.description;
@@ -521,8 +537,8 @@ QuicknessGradient QuicknessConstraintGradient(PerturbationSet& set, int constrai
         c.note = "perturbed trim failed: " + p.trim.message;
       } else {
         const double t0 = ThreadCpuSeconds();
-        const LowOrderPoint lp =
-            LowOrderChartPoint(p.linearization->closed_loop, method, leg, set.problem(), o, &low_base);
+        const LowOrderPoint lp = LowOrderChartPoint(p.linearization->closed_loop, method, leg,
+                                                    set.problem(), o, &low_base);
         c.method_seconds = ThreadCpuSeconds() - t0;
         c.fit = lp.fit;
         if (!lp.ok) {
@@ -661,11 +677,13 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
   ProblemGradient pg;
   const Evaluation& base = set.baseline();
   pg.constraints.assign(kNumConstraints, {});
-  for (auto [constraint, method] : {std::pair{kRollQuickness, roll_method}, std::pair{kPitchQuickness, pitch_method}}) {
+  for (auto [constraint, method] :
+       {std::pair{kRollQuickness, roll_method}, std::pair{kPitchQuickness, pitch_method}}) {
     QuicknessGradient q = QuicknessConstraintGradient(set, constraint, method);
     if (!q.ok && q.low_order_failed) {
       // The low-order method cannot be vouched for here: this constraint takes the full gradient
-      // (its perturbed trims are shared with the other gradients; the baseline run is the evaluation's).
+      // (its perturbed trims are shared with the other gradients; the baseline run is the
+      // evaluation's).
       pg.fallbacks.push_back({std::string(ConstraintNames()[static_cast<std::size_t>(constraint)]),
                               std::string(ToString(method)), q.message});
       q = QuicknessConstraintGradient(set, constraint, GradientMethod::kFull);

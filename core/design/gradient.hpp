@@ -151,7 +151,7 @@ struct LowOrderAccuracy {
   /// tf methods: the worst in-band errors over the baseline and every perturbed fit.
   double worst_fit_magnitude_error_db = 0, worst_fit_phase_error_deg = 0;
   bool ok = false;
-  std::string reason;              ///< why the guard failed (empty when ok)
+  std::string reason;  ///< why the guard failed (empty when ok)
 };
 
 struct GradientComponent {
@@ -205,8 +205,8 @@ struct LowOrderPoint {
 
 /// A condensation method's reduced model of the (heading-free) closed loop.
 struct CondensedClosedLoop {
-  LinearModel model;  ///< inputs: the four pilot inputs; outputs: the rows asked for
-  int aircraft_states = 0;   ///< the states of Eq. (11) kept
+  LinearModel model;             ///< inputs: the four pilot inputs; outputs: the rows asked for
+  int aircraft_states = 0;       ///< the states of Eq. (11) kept
   int command_model_states = 0;  ///< ss4: the pilot-driven command-model states kept exactly
   TwoTimeScaleCondensation condensation;  ///< split radius, slow eigenvalues held at trim
   std::string description;
@@ -225,13 +225,13 @@ CondensedClosedLoop CondenseClosedLoop(const LinearModel& closed_loop, GradientM
 double CondensationSplitRadius(const LinearModel& closed_loop, GradientMethod method,
                                double slow_below_rad_s);
 
-/// The low-order model of `method` (not full/full-central) built from a closed-loop linearization, and
-/// its chart point for the manoeuvre behind `leg`. For a perturbed design, `baseline` is the
+/// The low-order model of `method` (not full/full-central) built from a closed-loop linearization,
+/// and its chart point for the manoeuvre behind `leg`. For a perturbed design, `baseline` is the
 /// baseline's result: its fit seeds the transfer-function fit and its split radius is reused by the
 /// condensation (so both models hold the same modes at trim); nullptr for the baseline itself.
-LowOrderPoint LowOrderChartPoint(const LinearModel& closed_loop, GradientMethod method, const QuicknessLeg& leg,
-                                 const Problem& problem, const GradientOptions& options,
-                                 const LowOrderPoint* baseline);
+LowOrderPoint LowOrderChartPoint(const LinearModel& closed_loop, GradientMethod method,
+                                 const QuicknessLeg& leg, const Problem& problem,
+                                 const GradientOptions& options, const LowOrderPoint* baseline);
 
 /// The accuracy guard: compares the baseline low-order point `low` with the full model's `full`
 /// and, for fits, the fit qualities `fits` (baseline first) against the thresholds of `options`.
@@ -259,7 +259,7 @@ struct ProblemGradient {
   std::vector<std::array<double, kNumDesignVariables>> constraints;  ///< [constraint][variable]
   std::array<double, kNumDesignVariables> control_effort{};          ///< dJ/dX
   std::array<double, kNumDesignVariables> objective{};               ///< of Evaluation::objective()
-  std::vector<QuicknessGradient> quickness;                           ///< the two quickness gradients used
+  std::vector<QuicknessGradient> quickness;  ///< the two quickness gradients used
   /// Quickness constraints whose low-order gradient failed (its guard or its model) and whose full
   /// gradient was used instead, with the reason.
   std::vector<GradientFallback> fallbacks;
@@ -268,9 +268,9 @@ struct ProblemGradient {
   std::string message;
 };
 
-/// All gradients: quickness by the methods given, the rest by finite differences of their own functions.
-/// A quickness constraint whose low-order gradient fails (QuicknessGradient::low_order_failed) gets
-/// the full gradient instead, listed in `fallbacks`.
+/// All gradients: quickness by the methods given, the rest by finite differences of their own
+/// functions. A quickness constraint whose low-order gradient fails
+/// (QuicknessGradient::low_order_failed) gets the full gradient instead, listed in `fallbacks`.
 ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll_method, GradientMethod pitch_method);
 
 /// Gradient of a bandwidth or stability constraint by finite differences of the perturbed linearizations.

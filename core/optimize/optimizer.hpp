@@ -107,8 +107,8 @@ class Optimizer {
   const OptimizerSettings& settings() const { return settings_; }
   /// Called with every new record (from the thread that steps).
   void SetRecordCallback(std::function<void(const IterationRecord&)> cb) { on_record_ = std::move(cb); }
-  /// Adjusts the gradient options after MakeGradientOptions (e.g. the accuracy guard's thresholds or
-  /// the condensation's slow-mode limit), for studies and tests; call before Step().
+  /// Adjusts the gradient options after MakeGradientOptions (e.g. the accuracy guard's thresholds
+  /// or the condensation's slow-mode limit), for studies and tests; call before Step().
   void SetGradientOptionsAdjuster(std::function<void(GradientOptions&)> adjust) {
     adjust_gradient_options_ = std::move(adjust);
   }

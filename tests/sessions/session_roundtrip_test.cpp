@@ -75,7 +75,8 @@ TEST(SessionRoundTrip, RecordFallbacksAreOptionalAndRoundTrip) {
   EXPECT_EQ(without.find("fallbacks"), std::string::npos);
   EXPECT_TRUE(ParseSession(without, "old.json").session.history[0].fallbacks.empty());
   s.history[0].fallbacks.push_back(
-      {"roll quickness", "ss4", "the baseline low-order model fails the accuracy guard: its Δ_min ..."});
+      {"roll quickness", "ss4",
+       "the baseline low-order model fails the accuracy guard: its Δ_min ..."});
   const std::string with = SerializeSession(s);
   EXPECT_NE(with.find("\"fallbacks\""), std::string::npos);
   const Session back = ParseSession(with, "new.json").session;
@@ -89,7 +90,8 @@ TEST(SessionRoundTrip, RecordFallbacksAreOptionalAndRoundTrip) {
     ParseSession(bad, "bad.json");
     FAIL() << "expected a FileError";
   } catch (const FileError& e) {
-    EXPECT_NE(std::string(e.what()).find("history[0].fallbacks[0].method"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("history[0].fallbacks[0].method"), std::string::npos)
+        << e.what();
   }
 }
 

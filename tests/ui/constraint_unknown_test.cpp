@@ -58,7 +58,6 @@ TEST(ConstraintUnknown, PanelShowsItAsUnknownAndKeepsItInView) {
   }
 }
 
-
 // A quickness gradient that fell back from its low-order method to `full` in the step to the design
 // shown: the row's gradient column says "full*" and its detail the reason; other rows, and rows of
 // a record without fallbacks, are as before.
@@ -69,10 +68,12 @@ TEST(ConstraintFallback, RowsShowTheFallbackOfTheRecord) {
   OptimizerSettings st;
   st.roll_quickness_gradient = st.pitch_quickness_gradient = GradientMethod::kSs4;
   IterationRecord rec;
-  rec.fallbacks.push_back({"roll quickness", "ss4", "the baseline low-order model fails the accuracy guard"});
+  rec.fallbacks.push_back(
+      {"roll quickness", "ss4", "the baseline low-order model fails the accuracy guard"});
   const auto rows = ConstraintRows(p, ev, st, &rec);
   EXPECT_EQ(rows[kRollQuickness].gradient, "full*");
-  EXPECT_NE(rows[kRollQuickness].detail.find("ss4 failed, full gradient used: the baseline"), std::string::npos)
+  EXPECT_NE(rows[kRollQuickness].detail.find("ss4 failed, full gradient used: the baseline"),
+            std::string::npos)
       << rows[kRollQuickness].detail;
   EXPECT_EQ(rows[kPitchQuickness].gradient, "ss4");
   EXPECT_TRUE(rows[kPitchQuickness].fallback.empty());
@@ -92,7 +93,9 @@ TEST(ConstraintFallback, RowsShowTheFallbackOfTheRecord) {
     }
     ASSERT_FALSE(row.empty()) << text;
     EXPECT_NE(row.find("full*"), std::string::npos) << row;
-    if (size.w == 120) EXPECT_NE(row.find("ss4 failed"), std::string::npos) << row;
+    if (size.w == 120) {
+      EXPECT_NE(row.find("ss4 failed"), std::string::npos) << row;
+    }
   }
 }
 

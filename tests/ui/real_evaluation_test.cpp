@@ -180,9 +180,8 @@ TEST(LowOrderOverlay, CurvesAreTheGradientsModel) {
     const hq::QuicknessResult q =
         hq::ComputeQuickness(ExtremaFromSamples(ov->roll.t_s, ov->roll.attitude_rad),
                              ExtremaFromSamples(ov->roll.t_s, ov->roll.rate_rad_s), 0.0);
-    const LowOrderPoint lp =
-        LowOrderChartPoint(ev->linearization.closed_loop, m, LegOf(kRollQuickness), p,
-                           GradientOptions{}, nullptr);
+    const LowOrderPoint lp = LowOrderChartPoint(
+        ev->linearization.closed_loop, m, LegOf(kRollQuickness), p, GradientOptions{}, nullptr);
     ASSERT_TRUE(lp.ok) << lp.message;
     ASSERT_TRUE(q.quickness_per_s);
     // Same model, same input: the curves' sampled extrema (parabolic, O(dt^3)) agree with the
@@ -205,9 +204,8 @@ TEST(LowOrderOverlay, AModelThatCannotBeFormedIsANoteNotCurves) {
   ev.linearization.closed_loop.A(kP, kP) += 60.0;
   const auto ov = MakeLowOrderOverlay()->Compute(p, ev, st);
   ASSERT_TRUE(ov);
-  const LowOrderPoint lp =
-      LowOrderChartPoint(ev.linearization.closed_loop, GradientMethod::kSs4, LegOf(kRollQuickness),
-                         p, GradientOptions{}, nullptr);
+  const LowOrderPoint lp = LowOrderChartPoint(ev.linearization.closed_loop, GradientMethod::kSs4,
+                                              LegOf(kRollQuickness), p, GradientOptions{}, nullptr);
   // The overlay draws no curves and says why.
   ASSERT_FALSE(lp.ok);
   EXPECT_TRUE(ov->roll.t_s.empty());

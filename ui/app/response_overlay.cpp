@@ -141,8 +141,8 @@ class LowOrderOverlay final : public ResponseOverlay {
         // The condensation the gradient differences (CondenseClosedLoop with the baseline's split),
         // with the swashplate control as a third output (the feed-forward acts on it directly).
         const int swash_out = kNumStates + (leg.input == kLateral ? 1 : 2);  // theta1c / theta1s
-        const double split = CondensationSplitRadius(
-            cl, method, GradientOptions{}.condensation_slow_below_rad_s);
+        const double split =
+            CondensationSplitRadius(cl, method, GradientOptions{}.condensation_slow_below_rad_s);
         reduced = CondenseClosedLoop(cl, method, {leg.attitude, leg.rate, swash_out}, split).model;
         input = leg.input;
         swash_row = 2;

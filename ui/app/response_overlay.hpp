@@ -53,10 +53,11 @@ std::shared_ptr<const ResponseOverlay> MakeLinearizedOverlay();
 /// The low-order model of each manoeuvre's quickness gradient method
 /// (settings.roll_quickness_gradient, pitch_quickness_gradient): tf3 / tf21 / tf31, the transfer
 /// function LowOrderChartPoint fits; ss4 / ss10 / ss14, the heading-free closed loop condensed onto
-/// the states of Eq. (11) with its slow modes held at trim (CondenseClosedLoop). Simulated for the manoeuvre's input, so its curves are the model whose
-/// chart point the gradient differences. With full / full-central (no low-order model) it shows the
-/// linearization instead. A transfer function has no swashplate output; a model that cannot be
-/// formed (an unstable condensation, a failed fit) gives no curves and a note saying why.
+/// the states of Eq. (11) with its slow modes held at trim (CondenseClosedLoop). Simulated for the
+/// manoeuvre's input, so its curves are the model whose chart point the gradient differences. With
+/// full / full-central (no low-order model) it shows the linearization instead. A transfer function
+/// has no swashplate output; a model that cannot be formed (an unstable condensation, a failed fit)
+/// gives no curves and a note saying why.
 std::shared_ptr<const ResponseOverlay> MakeLowOrderOverlay();
 
 }  // namespace rotorhq::ui

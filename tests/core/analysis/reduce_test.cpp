@@ -159,7 +159,6 @@ TEST(Condense, RejectsBadKeepLists) {
   EXPECT_THROW(Condense(m, {1, 1}), std::invalid_argument);
 }
 
-
 // One kept state x, a fast removed state f (time constant eps) and a slow one s (rate sigma), the
 // analogue of p with the rotor and with u, v:
 //   x' = -x + a f + b s + u,   eps f' = -f + c x + d u,   s' = -sigma s + e x,
@@ -236,7 +235,8 @@ TEST(CondenseTwoTimeScale, RepeatedFastEigenvaluesWithoutEigenvectorsAreExact) {
   m.B = (Eigen::MatrixXd(4, 1) << 1, 0, 2, 0).finished();
   m.C = Eigen::MatrixXd::Identity(4, 4);
   m.D = Eigen::MatrixXd::Zero(4, 1);
-  const TwoTimeScaleCondensation r = CondenseTwoTimeScale(m, {0}, SlowModeSplitRadius(m, {0}, 0.25));
+  const TwoTimeScaleCondensation r =
+      CondenseTwoTimeScale(m, {0}, SlowModeSplitRadius(m, {0}, 0.25));
   ASSERT_EQ(r.slow_eigenvalues.size(), 1u);
   // Closed form: the slow state is decoupled from the fast ones in A_CC, so holding it drops its
   // row and column, and Eq. (9) on the remaining 3x3 model gives the reference.

@@ -92,7 +92,8 @@ TEST(Gradient, TransferFunctionMethodRecoversAnExactlyThirdOrderAircraft) {
   m.A(kQ, kQ) = -a2;
   m.B(kQ, kLateral) = k;
   GradientOptions o;
-  const LowOrderPoint lp = LowOrderChartPoint(m, GradientMethod::kTf3, LegOf(kRollQuickness), B().problem, o, nullptr);
+  const LowOrderPoint lp =
+      LowOrderChartPoint(m, GradientMethod::kTf3, LegOf(kRollQuickness), B().problem, o, nullptr);
   ASSERT_TRUE(lp.ok) << lp.message;
   ASSERT_TRUE(lp.transfer_function.has_value());
   EXPECT_NEAR(lp.transfer_function->pole_rad_s, p, 1e-3 * p);
@@ -238,22 +239,24 @@ TEST_F(GradientAtDefault, LinearizedEffortGradientTracksTheNonlinearOne) {
   EXPECT_EQ(nl.objective, nl.control_effort);
 }
 
-
 // The condensed models of Eq. (11) with the slow modes held at trim give the full model's chart
 // point for roll and pitch at the default design (the guard's 25 %; ss14 within 5 %).
 TEST_F(GradientAtDefault, CondensedBaselinesMatchTheFullModel) {
   for (int constraint : {kRollQuickness, kPitchQuickness}) {
-    const ChartEvaluation& ce = constraint == kRollQuickness ? B().ev.roll_quickness : B().ev.pitch_quickness;
+    const ChartEvaluation& ce =
+        constraint == kRollQuickness ? B().ev.roll_quickness : B().ev.pitch_quickness;
     for (GradientMethod m : {GradientMethod::kSs4, GradientMethod::kSs10, GradientMethod::kSs14}) {
-      const LowOrderPoint lp = LowOrderChartPoint(B().ev.linearization.closed_loop, m, LegOf(constraint),
-                                                  B().problem, GradientOptions{}, nullptr);
+      const LowOrderPoint lp =
+          LowOrderChartPoint(B().ev.linearization.closed_loop, m, LegOf(constraint), B().problem,
+                             GradientOptions{}, nullptr);
       ASSERT_TRUE(lp.ok) << lp.message;
       const double tol = m == GradientMethod::kSs14 ? 0.05 : 0.25;
       EXPECT_NEAR(lp.point.x, ce.point.x, tol * ce.point.x) << ToString(m) << " " << constraint;
       EXPECT_NEAR(lp.point.y, ce.point.y, tol * ce.point.y) << ToString(m) << " " << constraint;
       // u and v (the surge and sway modes, |lambda| ~ 0.005 1/s) are the slow modes held at trim.
       EXPECT_GT(lp.split_radius_rad_s, 0.0);
-      EXPECT_NE(lp.description.find("2 slow mode(s) held at trim"), std::string::npos) << lp.description;
+      EXPECT_NE(lp.description.find("2 slow mode(s) held at trim"), std::string::npos)
+          << lp.description;
     }
   }
 }
@@ -267,7 +270,8 @@ TEST_F(GradientAtDefault, TheGuardReportsABadLowOrderModelAndTheFullGradientIsUs
   bad.skip.fill(true);
   bad.skip[kGainRoll] = bad.skip[kRollPole] = false;
   PerturbationSet set(B().problem, B().ev, bad);
-  const QuicknessGradient g = QuicknessConstraintGradient(set, kRollQuickness, GradientMethod::kSs4);
+  const QuicknessGradient g =
+      QuicknessConstraintGradient(set, kRollQuickness, GradientMethod::kSs4);
   ASSERT_FALSE(g.ok);
   EXPECT_TRUE(g.low_order_failed);
   ASSERT_TRUE(g.accuracy);
@@ -280,7 +284,8 @@ TEST_F(GradientAtDefault, TheGuardReportsABadLowOrderModelAndTheFullGradientIsUs
   GradientOptions good = bad;
   good.condensation_slow_below_rad_s = GradientOptions{}.condensation_slow_below_rad_s;
   PerturbationSet set_good(B().problem, B().ev, good);
-  const QuicknessGradient ok = QuicknessConstraintGradient(set_good, kRollQuickness, GradientMethod::kSs4);
+  const QuicknessGradient ok =
+      QuicknessConstraintGradient(set_good, kRollQuickness, GradientMethod::kSs4);
   ASSERT_TRUE(ok.ok) << ok.message;
   ASSERT_TRUE(ok.accuracy && ok.accuracy->ok);
   EXPECT_LT(ok.accuracy->x_relative_error, 0.25);
@@ -288,15 +293,18 @@ TEST_F(GradientAtDefault, TheGuardReportsABadLowOrderModelAndTheFullGradientIsUs
   // The optimizer's gradient: both quickness constraints fall back to `full`, with the reason, and
   // their rows are the full gradient's.
   PerturbationSet set2(B().problem, B().ev, bad);
-  const ProblemGradient pg = ComputeProblemGradient(set2, GradientMethod::kSs4, GradientMethod::kSs4);
+  const ProblemGradient pg =
+      ComputeProblemGradient(set2, GradientMethod::kSs4, GradientMethod::kSs4);
   ASSERT_TRUE(pg.ok) << pg.message;
   ASSERT_EQ(pg.fallbacks.size(), 2u);
   EXPECT_EQ(pg.fallbacks[0].constraint, "roll quickness");
   EXPECT_EQ(pg.fallbacks[0].method, "ss4");
-  EXPECT_NE(pg.fallbacks[0].reason.find("accuracy guard"), std::string::npos) << pg.fallbacks[0].reason;
+  EXPECT_NE(pg.fallbacks[0].reason.find("accuracy guard"), std::string::npos)
+      << pg.fallbacks[0].reason;
   EXPECT_EQ(pg.fallbacks[1].constraint, "pitch quickness");
   PerturbationSet set3(B().problem, B().ev, bad);
-  const QuicknessGradient full = QuicknessConstraintGradient(set3, kRollQuickness, GradientMethod::kFull);
+  const QuicknessGradient full =
+      QuicknessConstraintGradient(set3, kRollQuickness, GradientMethod::kFull);
   ASSERT_TRUE(full.ok) << full.message;
   EXPECT_EQ(pg.quickness[0].method, GradientMethod::kFull);
   for (const auto& c : full.components) {
@@ -311,7 +319,8 @@ TEST_F(GradientAtDefault, TheGuardJudgesTheFitsToo) {
   o.skip.fill(true);
   o.skip[kRollPole] = false;
   PerturbationSet set(B().problem, B().ev, o);
-  const QuicknessGradient g = QuicknessConstraintGradient(set, kRollQuickness, GradientMethod::kTf3);
+  const QuicknessGradient g =
+      QuicknessConstraintGradient(set, kRollQuickness, GradientMethod::kTf3);
   ASSERT_FALSE(g.ok);
   EXPECT_TRUE(g.low_order_failed);
   ASSERT_TRUE(g.accuracy && g.accuracy->fit);
@@ -319,11 +328,14 @@ TEST_F(GradientAtDefault, TheGuardJudgesTheFitsToo) {
   EXPECT_NE(g.message.find("dB"), std::string::npos) << g.message;
   // With the documented thresholds it passes, and its in-band errors are those of the fit itself.
   PerturbationSet set_ok(B().problem, B().ev, GradientOptions{});
-  const QuicknessGradient ok = QuicknessConstraintGradient(set_ok, kRollQuickness, GradientMethod::kTf3);
+  const QuicknessGradient ok =
+      QuicknessConstraintGradient(set_ok, kRollQuickness, GradientMethod::kTf3);
   ASSERT_TRUE(ok.ok) << ok.message;
   ASSERT_TRUE(ok.accuracy && ok.accuracy->fit && ok.baseline_fit);
-  EXPECT_GE(ok.accuracy->worst_fit_magnitude_error_db, ok.baseline_fit->worst_in_band_magnitude_error_db);
-  EXPECT_LE(ok.baseline_fit->worst_in_band_magnitude_error_db, ok.baseline_fit->worst_magnitude_error_db);
+  EXPECT_GE(ok.accuracy->worst_fit_magnitude_error_db,
+            ok.baseline_fit->worst_in_band_magnitude_error_db);
+  EXPECT_LE(ok.baseline_fit->worst_in_band_magnitude_error_db,
+            ok.baseline_fit->worst_magnitude_error_db);
   EXPECT_LT(ok.accuracy->worst_fit_magnitude_error_db, kMaxLowOrderFitMagnitudeErrorDb);
   EXPECT_LT(ok.accuracy->worst_fit_phase_error_deg, kMaxLowOrderFitPhaseErrorDeg);
 }

@@ -180,7 +180,6 @@ TEST(Optimizer, EverySubproblemAlgorithmMakesProgress) {
   }
 }
 
-
 // A low-order method that fails its accuracy guard (here ss4 with the paper's plain Eq. (9), which
 // residualizes u and v) is not used: the step takes the full gradient for both quickness
 // constraints, and the iteration's record says so with the reason.
@@ -188,9 +187,11 @@ TEST(Optimizer, AGuardFailureFallsBackToTheFullGradientAndTheRecordSaysSo) {
   OptimizerSettings s;
   s.max_iterations = 1;
   s.roll_quickness_gradient = s.pitch_quickness_gradient = GradientMethod::kSs4;
-  for (int i = 0; i < kNumDesignVariables; ++i) s.frozen[static_cast<std::size_t>(i)] = i != kRollPole;
+  for (int i = 0; i < kNumDesignVariables; ++i)
+    s.frozen[static_cast<std::size_t>(i)] = i != kRollPole;
   Optimizer opt(DefaultProblem(), DefaultDesign(), s);
-  opt.SetGradientOptionsAdjuster([](GradientOptions& go) { go.condensation_slow_below_rad_s = 0.0; });
+  opt.SetGradientOptionsAdjuster(
+      [](GradientOptions& go) { go.condensation_slow_below_rad_s = 0.0; });
   opt.Run();
   ASSERT_GE(opt.history().size(), 2u) << opt.summary().message;
   EXPECT_TRUE(opt.history().front().fallbacks.empty());  // the start: no step led to it
@@ -199,7 +200,8 @@ TEST(Optimizer, AGuardFailureFallsBackToTheFullGradientAndTheRecordSaysSo) {
     ASSERT_EQ(r.fallbacks.size(), 2u) << k;
     EXPECT_EQ(r.fallbacks[0].constraint, "roll quickness");
     EXPECT_EQ(r.fallbacks[0].method, "ss4");
-    EXPECT_NE(r.fallbacks[0].reason.find("accuracy guard"), std::string::npos) << r.fallbacks[0].reason;
+    EXPECT_NE(r.fallbacks[0].reason.find("accuracy guard"), std::string::npos)
+        << r.fallbacks[0].reason;
     EXPECT_EQ(r.fallbacks[1].constraint, "pitch quickness");
   }
   // Without the deliberate damage ss4 passes its guard and nothing falls back.
