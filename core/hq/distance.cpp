@@ -4,12 +4,12 @@
 #include <cmath>
 #include <limits>
 
+#include "core/hq/scaled_axes.hpp"
+
 namespace rotorhq::hq {
 namespace {
 
-struct Vec {
-  double u, v;
-};
+using Vec = ScaledPoint;
 
 }  // namespace
 
@@ -32,9 +32,9 @@ std::string_view ToString(FootElement element) {
 BoundaryDistance SignedDistance(const Chart& chart, ChartPoint point, BoundaryId which) {
   const Boundary& b = chart.boundary(which);
   const double sx = chart.x.distance_scale, sy = chart.y.distance_scale;
-  const Vec q{point.x / sx, point.y / sy};
+  const Vec q = ToScaled(chart, point);
   const std::size_t n = b.points.size();
-  auto scaled = [&](std::size_t i) { return Vec{b.points[i].x / sx, b.points[i].y / sy}; };
+  auto scaled = [&](std::size_t i) { return ToScaled(chart, b.points[i]); };
 
   BoundaryDistance r;
   double best = std::numeric_limits<double>::infinity();
@@ -43,11 +43,6 @@ BoundaryDistance SignedDistance(const Chart& chart, ChartPoint point, BoundaryId
   // the curve.
   Vec normal{0, 0};
   const bool quickness = chart.kind == ChartKind::kQuickness;
-  auto outward_of_segment = [&](Vec a, Vec c) {
-    const double du = c.u - a.u, dv = c.v - a.v, len = std::hypot(du, dv);
-    // Quickness: worse is below (du > 0): (dv, -du). Bandwidth: worse is left (dv > 0): (-dv, du).
-    return quickness ? Vec{dv / len, -du / len} : Vec{-dv / len, du / len};
-  };
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const Vec a = scaled(i), c = scaled(i + 1);
     const double du = c.u - a.u, dv = c.v - a.v;
@@ -58,7 +53,7 @@ BoundaryDistance SignedDistance(const Chart& chart, ChartPoint point, BoundaryId
     if (d2 < best) {
       best = d2;
       foot = f;
-      normal = outward_of_segment(a, c);
+      normal = OutwardNormal(chart.kind, a, c);
       if (t > 0.0 && t < 1.0) {
         r.element = FootElement::kSegmentInterior;
         r.index = static_cast<int>(i);
@@ -108,7 +103,7 @@ BoundaryDistance SignedDistance(const Chart& chart, ChartPoint point, BoundaryId
   r.reason = side.reason;
   r.distance = std::sqrt(best);
   r.g = r.alpha * r.distance;
-  r.foot = {foot.u * sx, foot.v * sy};
+  r.foot = ToSi(chart, foot);
   if (r.distance > 0.0) {
     r.dD_dx = (q.u - foot.u) / r.distance / sx;
     r.dD_dy = (q.v - foot.v) / r.distance / sy;

@@ -6,19 +6,12 @@
 #include "core/hq/chart.hpp"
 #include "core/hq/chart_set.hpp"
 #include "core/hq/distance.hpp"
+#include "tests/core/support/plain_axis.hpp"
 
 namespace rotorhq::hq {
 namespace {
 
-ChartAxis PlainAxis(const char* name, double scale) {
-  ChartAxis a;
-  a.name = name;
-  a.unit = a.display_unit = "u";
-  a.drawn_min = 0.0;
-  a.drawn_max = 10.0;
-  a.distance_scale = scale;
-  return a;
-}
+using testing::PlainAxis;
 
 // Quickness-style boundary y = f(x): (1,3) -> (3,1) -> (5,1), cap above (1,3).
 Chart HandMadeQuickness(double sx = 1.0, double sy = 1.0) {
