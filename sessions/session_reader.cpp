@@ -147,6 +147,8 @@ void ReadValue(const Reader& r, const Pointer& p, std::vector<GradientFallback>&
 void ReadValue(const Reader& r, const Pointer& p, std::vector<IterationRecord>& h, const Limits&);
 void ReadValue(const Reader& r, const Pointer& p, Json& view, const Limits&);
 void ReadValue(const Reader& r, const Pointer& p, ConstraintClasses& classes, const Limits&);
+void ReadValue(const Reader& r, const Pointer& p, std::set<std::string, std::less<>>& ids,
+               const Limits&);
 
 // The checks of a whole struct once read (the model's validators); none by default.
 template <class S>
@@ -172,6 +174,10 @@ class ReadArchive {
   template <class T>
   void Optional(std::string_view key, T& v, const Limits& l = schema::kParameter) {
     if (r_.Has(at_, key)) Field(key, v, l);
+  }
+  template <class T>
+  void Optional(std::string_view key, T& v, const Limits& l, schema::OmitWhen) {
+    Optional(key, v, l);
   }
   template <class S>
   void Object(std::string_view key, S& s) {
@@ -389,8 +395,30 @@ void ReadValue(const Reader& r, const Pointer& p, ConstraintClasses& classes, co
     }
     const std::string name = r.String(vp);
     const auto c = ParseConstraintClass(name);
-    if (!c) r.Fail(vp, fmt::format("unknown class \"{}\" (expected one of: hard, check)", name));
+    if (!c) {
+      r.Fail(vp, fmt::format(
+                     "unknown class \"{}\" (expected one of: hard, soft, objective, check-only)",
+                     name));
+    }
     classes[id] = *c;
+  }
+}
+
+// Switched-off constraints: ["heave response", ...]; every id one this rotorhq evaluates, once.
+void ReadValue(const Reader& r, const Pointer& p, std::set<std::string, std::less<>>& ids,
+               const Limits&) {
+  const Json& list = r.At(p);
+  if (!list.is_array()) {
+    r.Fail(p, fmt::format("must be an array of constraint ids, not {}", JsonTypeName(list)));
+  }
+  ids.clear();
+  const auto& known = StandardConstraintNames();
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string id = r.String(p / i);
+    if (std::find(known.begin(), known.end(), id) == known.end()) {
+      r.Fail(p / i, fmt::format("\"{}\" is not a constraint this rotorhq evaluates", id));
+    }
+    if (!ids.insert(id).second) r.Fail(p / i, fmt::format("\"{}\" is listed twice", id));
   }
 }
 

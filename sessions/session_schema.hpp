@@ -43,6 +43,12 @@ inline constexpr Limits kResult{kMaxResultMagnitude};
 inline constexpr Limits kCount{static_cast<double>(std::numeric_limits<int>::max()), 0.0,
                                "a count cannot be negative"};
 
+/// An optional number the writer leaves out when it has this value (its default), so that a file
+/// not using the setting reads as before in earlier releases.
+struct OmitWhen {
+  double value = 0.0;
+};
+
 /// S is T or const T.
 template <class S, class T>
 concept Is = std::same_as<std::remove_const_t<S>, T>;
@@ -158,6 +164,14 @@ void Describe(A& a, S& s) {
   a.Field("rotor_stability_margin_per_s", s.rotor_stability_margin_per_s);
   a.Field("closed_loop_margin_per_s", s.closed_loop_margin_per_s);
   a.Optional("classes", s.classes);
+  // Optional: files written before the design margin and the switched-off constraints existed.
+  a.Optional("off", s.off);
+  a.Optional("design_margin", s.design_margin,
+             Limits{kMaxDesignMargin, 0.0, "a design margin cannot be negative"},
+             OmitWhen{ConstraintSettings{}.design_margin});
+  a.Optional("objective_weight", s.objective_weight,
+             Limits{1e6, 0.0, "an objective weight cannot be negative"},
+             OmitWhen{ConstraintSettings{}.objective_weight});
 }
 
 template <class A, Is<ProblemSettings> S>

@@ -73,6 +73,12 @@ OrderedJson ToJson(const ConstraintClasses& classes) {
   return j;
 }
 
+OrderedJson ToJson(const std::set<std::string, std::less<>>& ids) {
+  OrderedJson j = OrderedJson::array();
+  for (const std::string& id : ids) j.push_back(id);
+  return j;
+}
+
 OrderedJson ToJson(const std::vector<ConstraintSample>& g) {
   OrderedJson j = OrderedJson::object();
   for (const ConstraintSample& c : g) {
@@ -120,6 +126,7 @@ bool Omitted(const std::vector<S>& list) {
   return list.empty();
 }
 bool Omitted(const ConstraintClasses& classes) { return classes.empty(); }
+bool Omitted(const std::set<std::string, std::less<>>& ids) { return ids.empty(); }
 
 class WriteArchive {
  public:
@@ -131,6 +138,10 @@ class WriteArchive {
   template <class T, class... L>
   void Optional(std::string_view key, const T& v, L...) {
     if (!Omitted(v)) Field(key, v);
+  }
+  void Optional(std::string_view key, const double& v, const schema::Limits&,
+                schema::OmitWhen omit) {
+    if (v != omit.value) Field(key, v);
   }
   template <class S>
   void Object(std::string_view key, const S& s) {

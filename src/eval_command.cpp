@@ -50,6 +50,12 @@ Json EvaluationToJson(const Problem& p, const Evaluation& ev) {
   Json j;
   j["status"] = std::string(ToString(ev.status));
   if (!ev.ok()) j["message"] = ev.message;
+  // The design margin in force (a fraction of the Level 1-2 width; CONDUIT's) and the objective
+  // phase's weight of the objective-class constraints.
+  const double ev_margin = p.settings.constraints.design_margin;
+  j["design_margin"] = ev_margin;
+  j["design_margin_percent"] = 100 * ev_margin;
+  j["objective_weight_deg2_s"] = p.settings.constraints.objective_weight;
   Json design = Json::object();
   for (int i = 0; i < kNumDesignVariables; ++i)
     design[std::string(DesignTable()[i].name)] = ev.design[i];
@@ -69,8 +75,18 @@ Json EvaluationToJson(const Problem& p, const Evaluation& ev) {
                {"status", c.known ? "known" : "unknown"},
                {"value", c.known ? Json(c.value) : Json(nullptr)},
                {"feasible", c.feasible},
-               {"class", c.enforced ? "hard" : "check"},
+               {"class", std::string(ToString(c.cls))},
+               {"on", c.on},
                {"detail", c.detail}};
+    // g to the real Level 1 boundary, and CONDUIT's normalized g (0 on the Level 1/2 boundary, 1
+    // on the Level 2/3 one) with the margin left to both boundaries in %.
+    cj["boundary_value"] = c.known ? Json(c.boundary_value) : Json(nullptr);
+    cj["normalized"] = c.known && c.normalized ? Json(*c.normalized) : Json(nullptr);
+    if (c.known && c.normalized) {
+      cj["margin_to_boundary_percent"] = -100.0 * *c.normalized;
+      cj["margin_to_shifted_boundary_percent"] =
+          -100.0 * (*c.normalized + ev_margin);
+    }
     if (!c.known) cj["reason"] = c.detail;
     cj["level"] = c.level ? Json(*c.level) : Json(nullptr);
     if (!c.chart_id.empty()) cj["chart"] = c.chart_id;
@@ -171,8 +187,17 @@ Json EvaluationToJson(const Problem& p, const Evaluation& ev) {
                          {"pitch_deg2_s", ev.pitch.control_effort}};
   j["violation"] = ev.violation;
   j["unknown_constraints"] = ev.unknown_constraints;
+  j["soft_violation"] = ev.soft_violation;
+  j["unknown_soft_constraints"] = ev.unknown_soft;
+  j["soft_met"] = ev.soft_met();
+  j["objective_terms_deg2_s"] = ev.objective_terms;
+  j["phase"] = std::string(ToString(ObjectivePhaseOf(ev)));
   j["objective"] = ev.objective();
-  j["objective_kind"] = ev.feasible ? "control effort (deg^2 s)" : "sum of constraint violations";
+  j["objective_kind"] = !ev.feasible    ? "sum of hard constraint violations"
+                        : !ev.soft_met() ? "sum of soft constraint violations"
+                        : ev.objective_terms != 0.0
+                            ? "control effort + weighted objective constraints (deg^2 s)"
+                            : "control effort (deg^2 s)";
   j["feasible"] = ev.feasible;
   j["seconds"] = ev.seconds;
   return j;
@@ -207,16 +232,26 @@ void PrintEvaluation(const Case& c, const Problem& p, const Evaluation& ev) {
   fmt::print(
       "\nConstraints (g <= 0 is feasible; chart distances in the chart's scaled axes, stability in "
       "1/s)\n");
-  fmt::print("  (\"check\": a criterion only checked, not a constraint of the optimization)\n");
+  fmt::print(
+      "  (class: hard, soft, objective, or check-only: shown, not optimized; design margin {:g} %{})\n",
+      100 * p.settings.constraints.design_margin,
+      p.settings.constraints.design_margin > 0
+          ? ": g is to the Level 1 boundary the margin moved, \"to L1\" to the real one"
+          : "");
   for (const auto& k : ev.constraints) {
-    const char* tag = k.enforced ? "     " : "check";
+    const std::string tag = fmt::format("{:<9}", k.on ? ToString(k.cls) : "off");
     if (!k.known) {
       fmt::print("  ? {:<28} {} g =   unknown           {}\n", k.name, tag, k.detail);
       continue;
     }
-    fmt::print("  {} {:<28} {} g = {:+9.4f}  {}  {}\n", k.feasible ? " " : "!", k.name, tag,
-               k.value, k.level ? fmt::format("Level {}", *k.level) : std::string("       "),
-               k.detail);
+    std::string margin;
+    if (p.settings.constraints.design_margin > 0) {
+      margin = k.normalized ? fmt::format("(to L1 {:+.1f} % inside) ", -100 * *k.normalized)
+                            : fmt::format("(to L1 g {:+.4f}) ", k.boundary_value);
+    }
+    fmt::print("  {} {:<28} {} g = {:+9.4f}  {}{}  {}\n", k.feasible ? " " : "!", k.name, tag,
+               k.value, margin,
+               k.level ? fmt::format("Level {}", *k.level) : std::string("       "), k.detail);
   }
   fmt::print("\nCharts\n");
   for (const ConstraintDefinition& d : p.constraints) {

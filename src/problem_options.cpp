@@ -21,24 +21,38 @@ void AddProblemOptions(CLI::App* cmd, ProblemOptions& o) {
                   "rotor modes must have Re(lambda) <= -margin, 1/s (default 0.05)");
   cmd->add_option("--constrain", o.constrain,
                   "make a criterion a hard constraint, e.g. \"yaw bandwidth\" (repeatable)");
+  cmd->add_option("--soft", o.soft,
+                  "make a constraint soft: met once the hard ones are, if it can be (repeatable)");
+  cmd->add_option("--objective", o.objective,
+                  "minimize a constraint's g with the control effort (repeatable)");
   cmd->add_option("--check-only", o.check_only,
                   "only check a constraint: shown, not optimized (repeatable)");
+  cmd->add_option("--off", o.off, "switch a constraint off: not evaluated (repeatable)");
+  cmd->add_option("--margin", o.design_margin_percent,
+                  "design margin, % of the Level 1-2 width (0-50; eigenvalue constraints: the "
+                  "required stability margin times 1 + margin; default 0)");
+  cmd->add_option("--objective-weight", o.objective_weight,
+                  "weight of the objective-class constraints' g against the control effort, "
+                  "deg^2 s per unit of g (default 10)");
 }
 
 namespace {
 
+// Throws unless `id` (given to `option`) is a constraint.
+void CheckConstraintId(const std::string& id, std::string_view option) {
+  const auto& known = StandardConstraintNames();
+  if (std::find(known.begin(), known.end(), id) != known.end()) return;
+  std::string list;
+  for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+  throw std::invalid_argument(
+      fmt::format("{}: \"{}\" is not a constraint (the constraints are: {}).", option, id, list));
+}
+
 // Sets the class of each id of `ids` (the option `option`), which must be a constraint.
 void SetClasses(const std::vector<std::string>& ids, ConstraintClass c, std::string_view option,
                 ConstraintSettings& settings) {
-  const auto& known = StandardConstraintNames();
   for (const std::string& id : ids) {
-    if (std::find(known.begin(), known.end(), id) == known.end()) {
-      std::string list;
-      for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-      throw std::invalid_argument(
-          fmt::format("{}: \"{}\" is not a constraint (the constraints are: {}).", option, id,
-                      list));
-    }
+    CheckConstraintId(id, option);
     settings.classes[id] = c;
   }
 }
@@ -62,10 +76,27 @@ Problem MakeProblem(const Case& c, const ProblemOptions& o, ConstraintSet set) {
   if (o.rotor_margin_per_s)
     settings.constraints.rotor_stability_margin_per_s = *o.rotor_margin_per_s;
   SetClasses(o.constrain, ConstraintClass::kHard, "--constrain", settings.constraints);
+  SetClasses(o.soft, ConstraintClass::kSoft, "--soft", settings.constraints);
+  SetClasses(o.objective, ConstraintClass::kObjective, "--objective", settings.constraints);
   SetClasses(o.check_only, ConstraintClass::kCheckOnly, "--check-only", settings.constraints);
+  for (const std::string& id : o.off) {
+    CheckConstraintId(id, "--off");
+    settings.constraints.off.insert(id);
+  }
+  if (o.design_margin_percent) {
+    const double m = *o.design_margin_percent;
+    if (!(m >= 0.0 && m <= 100 * kMaxDesignMargin)) {
+      throw std::invalid_argument(fmt::format(
+          "--margin: {:g} is not a design margin within 0..{:g} %.", m, 100 * kMaxDesignMargin));
+    }
+    settings.constraints.design_margin = m / 100.0;
+  }
+  if (o.objective_weight) settings.constraints.objective_weight = *o.objective_weight;
   if (set == ConstraintSet::kPaper) {
-    // The paper's problem: its constraints, all hard, whatever the session says of the others.
+    // The paper's problem: its constraints, all hard and on, whatever the session says of the
+    // others.
     settings.constraints.classes.clear();
+    settings.constraints.off.clear();
     return rotorhq::MakeProblem(c.aircraft(), settings, std::move(charts), spec_name,
                                 DefaultConstraints());
   }

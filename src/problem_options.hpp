@@ -20,11 +20,17 @@ struct ProblemOptions {
   std::optional<double> pitch_amplitude_deg;
   std::optional<double> rotor_margin_per_s;
   std::vector<std::string> constrain;   ///< criteria made hard constraints (--constrain)
+  std::vector<std::string> soft;        ///< soft constraints (--soft)
+  std::vector<std::string> objective;   ///< objective-class constraints (--objective)
   std::vector<std::string> check_only;  ///< constraints only checked (--check-only)
+  std::vector<std::string> off;         ///< constraints switched off (--off)
+  std::optional<double> design_margin_percent;  ///< --margin, % of the Level 1-2 width
+  std::optional<double> objective_weight;       ///< --objective-weight, deg^2 s per unit of g
 };
 
-/// Adds --spec, --roll-amplitude, --pitch-amplitude, --rotor-margin, --constrain and --check-only
-/// to `cmd`.
+/// Adds --spec, --roll-amplitude, --pitch-amplitude, --rotor-margin, the class options
+/// (--constrain, --soft, --objective, --check-only, --off), --margin and --objective-weight to
+/// `cmd`.
 void AddProblemOptions(CLI::App* cmd, ProblemOptions& options);
 
 /// Which constraints a command's problem has.

@@ -2,12 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
 
 #include "core/design/problem.hpp"
+#include "core/hq/normalize.hpp"
 #include "core/model/controls.hpp"
 #include "core/model/units.hpp"
 
@@ -21,16 +23,37 @@ void ConstraintSettings::Validate() const {
   };
   margin(rotor_stability_margin_per_s, "rotor stability");
   margin(closed_loop_margin_per_s, "closed-loop stability");
+  if (!(design_margin >= 0.0 && design_margin <= kMaxDesignMargin)) {
+    throw std::invalid_argument(fmt::format(
+        "design margin must be a fraction within 0..{:g} (0 to {:g} % of the Level 1-2 width).",
+        kMaxDesignMargin, 100 * kMaxDesignMargin));
+  }
+  if (!(std::isfinite(objective_weight) && objective_weight > 0.0 && objective_weight <= 1e6)) {
+    throw std::invalid_argument(
+        "objective weight must be a positive number up to 1e6 (deg^2 s per unit of g).");
+  }
 }
 
 std::string_view ToString(ConstraintClass c) {
-  return c == ConstraintClass::kHard ? "hard" : "check";
+  switch (c) {
+    case ConstraintClass::kHard:
+      return "hard";
+    case ConstraintClass::kSoft:
+      return "soft";
+    case ConstraintClass::kObjective:
+      return "objective";
+    case ConstraintClass::kCheckOnly:
+      return "check-only";
+  }
+  return "?";
 }
 
 std::optional<ConstraintClass> ParseConstraintClass(std::string_view text) {
-  for (ConstraintClass c : {ConstraintClass::kHard, ConstraintClass::kCheckOnly}) {
+  for (ConstraintClass c : kConstraintClasses) {
     if (text == ToString(c)) return c;
   }
+  // Version-4 sessions wrote "check"; "check only" is how the issue and the workbench say it.
+  if (text == "check" || text == "check only") return ConstraintClass::kCheckOnly;
   return std::nullopt;
 }
 
@@ -240,13 +263,29 @@ ConstraintClass ClassOf(const ConstraintDefinition& d, const ConstraintSettings&
   return it == s.classes.end() ? d.default_class : it->second;
 }
 
+bool IsOn(const ConstraintDefinition& d, const ConstraintSettings& s) { return !s.off.contains(d.id); }
+
 bool IsHard(const Problem& p, const ConstraintDefinition& d) {
-  return ClassOf(d, p.settings.constraints) == ConstraintClass::kHard;
+  return IsOn(d, p.settings.constraints) &&
+         ClassOf(d, p.settings.constraints) == ConstraintClass::kHard;
+}
+
+bool IsOptimized(const Problem& p, const ConstraintDefinition& d) {
+  return IsOn(d, p.settings.constraints) &&
+         ClassOf(d, p.settings.constraints) != ConstraintClass::kCheckOnly;
 }
 
 std::optional<std::string> FindUnknownClass(const ConstraintRegistry& constraints,
                                             const ConstraintSettings& s) {
   for (const auto& [id, c] : s.classes) {
+    if (!constraints.Find(id)) return id;
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> FindUnknownOff(const ConstraintRegistry& constraints,
+                                          const ConstraintSettings& s) {
+  for (const std::string& id : s.off) {
     if (!constraints.Find(id)) return id;
   }
   return std::nullopt;
@@ -280,11 +319,17 @@ ConstraintValue ChartConstraint(const ChartEvaluation& e, const hq::Chart& chart
   c.value = e.distance.g;
   c.feasible = c.value <= 0.0;
   c.level = e.level.level;
+  // CONDUIT's normalization: the Level 1-2 width along the perpendicular is the design margin's
+  // unit.
+  const hq::NormalizedDistance n = hq::Normalize(chart, e.point, e.distance);
+  c.normalized = n.normalized;
+  c.margin_unit = n.level_width;
   const double xs = chart.x.display_per_unit, ys = chart.y.display_per_unit;
   c.detail = fmt::format("({:.3f} {}, {:.3f} {}), Level {}{}", e.point.x * xs, chart.x.display_unit,
                          e.point.y * ys, chart.y.display_unit, e.level.level,
                          chart.provisional() ? ", provisional chart" : "");
   if (!e.note.empty()) c.detail += "; " + e.note;
+  if (!n.note.empty()) c.detail += "; " + n.note;
   return c;
 }
 
@@ -302,6 +347,7 @@ ConstraintValue RotorStabilityConstraint(const ModeSet& modes, RotorGroup g,
   ConstraintValue c;
   c.name = fmt::format("{} stability", RotorGroupName(g));
   c.kind = ConstraintKind::kRotorStability;
+  c.margin_unit = s.rotor_stability_margin_per_s;  // the design margin multiplies it
   if (const Mode* worst = modes.LeastStable(g)) {
     c.value = worst->eigenvalue.real() + s.rotor_stability_margin_per_s;
     const Mode& own = modes.modes[static_cast<std::size_t>(id.mode)];
@@ -335,6 +381,7 @@ ConstraintValue ClosedLoopStabilityConstraint(const ModeSet& modes, const Constr
   ConstraintValue cl;
   cl.name = std::string(kClosedLoopStability);
   cl.kind = ConstraintKind::kClosedLoopStability;
+  cl.margin_unit = s.closed_loop_margin_per_s;  // the design margin multiplies it
   const Mode* worst = nullptr;
   for (const Mode& m : modes.modes) {
     if (m.rotor() || m.group == StateGroup::kFcs) continue;  // command-model poles are exact
@@ -374,7 +421,16 @@ ConstraintValue HeaveConstraint(const hq::HeaveFit& fit, const std::optional<hq:
                            hq::ToString(fit.status), fit.message);
     return c;
   }
-  c.value = hq::HeaveG(fit, spec->limits);
+  // Normalized as CONDUIT does: each limit's Level 1 value at 0 and its Level 2 value at 1 (a
+  // limit without a Level 2 value, T_hdot1's, takes its Level 1 value as the unit).
+  const hq::HeaveLimits& l = spec->limits;
+  auto normalized = [](double v, double l1, double l2) {
+    return (v - l1) / (std::isfinite(l2) ? l2 - l1 : l1);
+  };
+  c.value = std::max(normalized(fit.t_hdot1_s, l.level1_t_hdot1_max_s, l.level2_t_hdot1_max_s),
+                     normalized(fit.tau_heq_s, l.level1_tau_heq_max_s, l.level2_tau_heq_max_s));
+  c.normalized = c.value;
+  c.margin_unit = 1.0;
   c.level = hq::HeaveLevel(fit, spec->limits);
   c.detail = fmt::format(
       "T_hdot1 {:.3f} s (Level 1 max {:g}), tau_heq {:.3f} s (max {:g}), r^2 {:.4f}, Level {}, "
@@ -400,7 +456,14 @@ ConstraintValue CouplingConstraint(const hq::CouplingResult& result,
     c.detail = "unknown: " + result.message;
     return c;
   }
-  c.value = hq::CouplingG(result, spec->limits);
+  // Normalized: the Level 1 limit at 0, the Level 2 limit at 1 (without one, the Level 1 limit is
+  // the unit: g = |ratio| / limit - 1, hq::CouplingG).
+  const hq::CouplingLimits& l = spec->limits;
+  c.value = l.level2_max_ratio ? (std::abs(*result.ratio) - l.level1_max_ratio) /
+                                     (*l.level2_max_ratio - l.level1_max_ratio)
+                               : hq::CouplingG(result, l);
+  c.normalized = c.value;
+  c.margin_unit = 1.0;
   c.level = hq::CouplingLevel(result, spec->limits);
   c.detail = fmt::format(
       "{} {:+.2f} deg at {:.2f} s over {} {:+.2f} deg at {:.2f} s: ratio {:+.3f} (Level 1 within "
@@ -418,6 +481,7 @@ ConstraintValue AttitudeHoldConstraint(const hq::AttitudeHoldResult& h) {
   c.kind = ConstraintKind::kAttitudeHold;
   c.value = h.margin;
   c.feasible = h.holds;
+  c.margin_unit = 1.0;  // in units of the tolerance band: a margin m narrows the band by m
   c.detail = h.summary;
   return c;
 }

@@ -11,6 +11,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,17 +22,29 @@ struct Problem;
 struct Evaluation;
 struct ChartEvaluation;
 
-/// What a constraint is to the optimization (CONDUIT's specification classes; soft constraints and
-/// objectives are not modelled yet).
+/// What a constraint is to the optimization (CONDUIT's specification classes). The optimizer's
+/// phases follow them (core/optimize/optimizer.hpp): the hard constraints first, then the soft
+/// ones, then the objectives.
 enum class ConstraintClass {
   kHard,       ///< g <= 0 is required: it counts in feasibility and the optimizer constrains it
+  kSoft,       ///< brought to g <= 0 once the hard ones hold, then kept there (when it can be met)
+  kObjective,  ///< g is minimized with the control effort once the hard and soft ones hold
   kCheckOnly,  ///< evaluated and shown, never optimized: feasibility does not count it
 };
 
-/// "hard", "check".
+/// "hard", "soft", "objective", "check-only".
 std::string_view ToString(ConstraintClass c);
-/// The class named `text` ("hard", "check"), or std::nullopt.
+/// The class named `text` ("hard", "soft", "objective", "check-only"; "check" and "check only"
+/// are read as check-only), or std::nullopt.
 std::optional<ConstraintClass> ParseConstraintClass(std::string_view text);
+
+/// Every class, in the order the workbench cycles through them.
+inline constexpr ConstraintClass kConstraintClasses[] = {
+    ConstraintClass::kHard, ConstraintClass::kSoft, ConstraintClass::kObjective,
+    ConstraintClass::kCheckOnly};
+
+/// The largest design margin (CONDUIT's range: 0 to 50 % of the Level 1-2 width).
+inline constexpr double kMaxDesignMargin = 0.5;
 
 /// Classes by constraint id.
 using ConstraintClasses = std::map<std::string, ConstraintClass, std::less<>>;
@@ -52,10 +65,20 @@ struct ConstraintSettings {
   /// Classes that differ from the definitions' defaults (ConstraintDefinition::default_class), by
   /// constraint id: e.g. {"yaw bandwidth": kHard} makes a checked-only criterion a constraint.
   ConstraintClasses classes;
-  /// Throws std::invalid_argument for a margin out of range. (That `classes` names registered ids
-  /// is the problem's check: FindUnknownClass.)
+  /// Constraints switched off, by id: not evaluated, not shown as a result, never optimized (the
+  /// manoeuvre only they need is not flown).
+  std::set<std::string, std::less<>> off;
+  /// CONDUIT's design margin m, 0..kMaxDesignMargin: every constraint's Level 1 boundary moves into
+  /// the Level 1 region by m of the Level 1-2 width (charts, heave, coupling, attitude hold: in
+  /// their normalized units), and the eigenvalue constraints' required stability margins are
+  /// multiplied by 1 + m. See ConstraintValue::boundary_value.
+  double design_margin = 0.0;
+  /// Weight of the objective-class constraints' g against the control effort in the objective
+  /// phase: objective = J + objective_weight * sum of their g (deg^2 s per unit of g).
+  double objective_weight = 10.0;
+  /// Throws std::invalid_argument for a margin or weight out of range. (That `classes` and `off`
+  /// name registered ids is the problem's check: FindUnknownClass.)
   void Validate() const;
-  bool operator==(const ConstraintSettings&) const = default;
 };
 
 enum class ConstraintKind {
@@ -81,6 +104,19 @@ struct ConstraintValue {
   bool known = true;
   bool feasible = false;
   bool enforced = true;  ///< a hard constraint of the optimization; false: reported (checked) only
+  ConstraintClass cls = ConstraintClass::kHard;  ///< the class in force
+  bool on = true;  ///< false: switched off (ConstraintSettings::off), not evaluated, known false
+  /// g to the real Level 1 boundary (`value` is to the boundary the design margin moved; equal
+  /// when the margin is 0), in the same units.
+  double boundary_value = 0;
+  /// CONDUIT's normalized g to the real Level 1 boundary: 0 on the Level 1/2 boundary, 1 on the
+  /// Level 2/3 one (charts: along the perpendicular; heave, coupling: per limit). std::nullopt for
+  /// the eigenvalue constraints (whose margin is a multiplier) and custom ones.
+  std::optional<double> normalized;
+  /// How much `value` moves per unit of design margin (value = boundary_value + m * margin_unit):
+  /// charts the local Level 1-2 width (scaled chart units), heave, coupling and attitude hold 1
+  /// (their g is normalized), eigenvalue constraints their required stability margin (1/s).
+  double margin_unit = 0;
   std::optional<int> level;  ///< ADS-33 level (chart, heave and coupling criteria)
   std::string chart_id;      ///< for chart constraints
   std::string detail;        ///< e.g. the mode's eigenvalue, or why a metric is undefined
@@ -199,12 +235,21 @@ const std::vector<std::string_view>& StandardConstraintNames();
 /// default.
 ConstraintClass ClassOf(const ConstraintDefinition& definition, const ConstraintSettings& settings);
 
-/// True when `definition` is a hard constraint of `problem` (ClassOf).
+/// True when `definition` is a hard constraint of `problem` (ClassOf) and on.
 bool IsHard(const Problem& problem, const ConstraintDefinition& definition);
+
+/// True when the optimization differentiates `definition`: on, and hard, soft or objective.
+bool IsOptimized(const Problem& problem, const ConstraintDefinition& definition);
+
+/// True when `definition` is on in `settings`.
+bool IsOn(const ConstraintDefinition& definition, const ConstraintSettings& settings);
 
 /// The first id of settings.classes that `constraints` does not register, or std::nullopt.
 std::optional<std::string> FindUnknownClass(const ConstraintRegistry& constraints,
                                             const ConstraintSettings& settings);
+/// The first id of settings.off that `constraints` does not register, or std::nullopt.
+std::optional<std::string> FindUnknownOff(const ConstraintRegistry& constraints,
+                                          const ConstraintSettings& settings);
 
 /// The chart id a chart constraint uses under `settings` ("" for a constraint without a chart).
 std::string ChartIdOf(const ConstraintDefinition& definition, const ConstraintSettings& settings);

@@ -664,12 +664,13 @@ std::string UnknownGradientMessage(const ConstraintValue& base, const Constraint
 
 // The rows of every constraint whose path is not kQuickness (those of kFullEvaluation only with
 // `with_full_evaluations`) from the perturbed designs, and the control effort's (`with_effort`)
-// from the perturbed nonlinear runs (`nonlinear_objective`) or linearizations; with `only_hard`, the
-// hard constraints only (what the optimization differentiates). Returns false with
+// from the perturbed nonlinear runs (`nonlinear_objective`) or linearizations; with
+// `only_optimized`, the hard, soft and objective-class constraints only (what the optimization
+// differentiates). Returns false with
 // pg.message on failure.
 bool AddFiniteDifferenceGradients(PerturbationSet& set, ProblemGradient& pg, bool with_effort,
                                   bool nonlinear_objective, bool with_full_evaluations,
-                                  bool only_hard) {
+                                  bool only_optimized) {
   const Evaluation& base = set.baseline();
   const Problem& problem = set.problem();
   const GradientOptions& o = set.options();
@@ -695,8 +696,9 @@ bool AddFiniteDifferenceGradients(PerturbationSet& set, ProblemGradient& pg, boo
     for (std::size_t j = 0; j < problem.constraints.size(); ++j) {
       const ConstraintDefinition& d = problem.constraints[j];
       const ConstraintValue& b = base.constraints[j];
-      // A checked-only constraint has no gradient in the optimization (its row stays zero).
-      if (only_hard && !IsHard(problem, d)) continue;
+      // A checked-only or switched-off constraint has no gradient in the optimization (its row
+      // stays zero).
+      if (only_optimized && !IsOptimized(problem, d)) continue;
       switch (d.gradient) {
         case ConstraintGradientPath::kQuickness:
           break;
@@ -790,6 +792,29 @@ std::array<double, kNumDesignVariables> ConstraintGradientByFiniteDifferences(
   return pg.constraints[j];
 }
 
+std::array<double, kNumDesignVariables> PhaseObjectiveGradient(const ProblemGradient& pg,
+                                                               const Evaluation& ev,
+                                                               ObjectivePhase phase,
+                                                               double objective_weight) {
+  std::array<double, kNumDesignVariables> out{};
+  if (phase == ObjectivePhase::kObjective) out = pg.control_effort;
+  for (std::size_t j = 0; j < pg.constraints.size() && j < ev.constraints.size(); ++j) {
+    const ConstraintValue& c = ev.constraints[j];
+    if (!c.on || !c.known) continue;
+    double w = 0.0;
+    if (phase == ObjectivePhase::kFeasibility) {
+      w = c.cls == ConstraintClass::kHard && c.value > 0.0 ? 1.0 : 0.0;
+    } else if (phase == ObjectivePhase::kSoft) {
+      w = c.cls == ConstraintClass::kSoft && c.value > 0.0 ? 1.0 : 0.0;
+    } else {
+      w = c.cls == ConstraintClass::kObjective ? objective_weight : 0.0;
+    }
+    if (w == 0.0) continue;
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] += w * pg.constraints[j][i];
+  }
+  return out;
+}
+
 ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll_method,
                                        GradientMethod pitch_method, EffortGradient effort) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -799,7 +824,8 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
   const ConstraintRegistry& registry = set.problem().constraints;
   pg.constraints.assign(registry.size(), {});
   for (const ConstraintDefinition& d : registry) {
-    if (d.gradient != ConstraintGradientPath::kQuickness || !IsHard(set.problem(), d)) continue;
+    if (d.gradient != ConstraintGradientPath::kQuickness || !IsOptimized(set.problem(), d))
+      continue;
     const GradientMethod method = d.axis == kLongitudinal ? pitch_method : roll_method;
     QuicknessGradient q = QuicknessConstraintGradient(set, d.id, method);
     if (!q.ok && q.low_order_failed) {
@@ -824,18 +850,8 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
                                     true)) {
     return pg;
   }
-  // The objective the optimizer minimises: J when feasible, the sum of violations otherwise.
-  if (base.feasible) {
-    pg.objective = pg.control_effort;
-  } else {
-    pg.objective.fill(0.0);
-    for (std::size_t j = 0; j < pg.constraints.size(); ++j) {
-      if (base.constraints[j].enforced && base.constraints[j].value > 0.0) {
-        for (std::size_t i = 0; i < pg.objective.size(); ++i)
-          pg.objective[i] += pg.constraints[j][i];
-      }
-    }
-  }
+  pg.objective = PhaseObjectiveGradient(pg, base, ObjectivePhaseOf(base),
+                                        set.problem().settings.constraints.objective_weight);
   pg.ok = true;
   pg.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   pg.cpu_seconds = ThreadCpuSeconds() - c0;

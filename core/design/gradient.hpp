@@ -306,7 +306,8 @@ struct ProblemGradient {
   /// [constraint][variable], constraints in the problem's registry order.
   std::vector<std::array<double, kNumDesignVariables>> constraints;
   std::array<double, kNumDesignVariables> control_effort{};  ///< dJ/dX
-  std::array<double, kNumDesignVariables> objective{};       ///< of Evaluation::objective()
+  /// Of Evaluation::objective() (PhaseObjectiveGradient at the baseline's own phase).
+  std::array<double, kNumDesignVariables> objective{};
   std::vector<QuicknessGradient> quickness;                  ///< the two quickness gradients used
   /// Quickness constraints whose low-order gradient failed (its guard or its model) and whose full
   /// gradient was used instead, with the reason.
@@ -317,6 +318,14 @@ struct ProblemGradient {
   bool ok = false;
   std::string message;
 };
+
+/// The gradient of `phase`'s objective at `ev` from the constraint and effort rows of `pg`: the
+/// sum of the violated hard (kFeasibility) or soft (kSoft) constraints' rows, or dJ/dX plus
+/// `objective_weight` times the objective-class rows (kObjective).
+std::array<double, kNumDesignVariables> PhaseObjectiveGradient(const ProblemGradient& pg,
+                                                               const Evaluation& ev,
+                                                               ObjectivePhase phase,
+                                                               double objective_weight);
 
 /// All gradients, each constraint of the registry by its ConstraintGradientPath: quickness by the
 /// method of its axis (roll_method for kLateral, pitch_method for kLongitudinal), bandwidth through

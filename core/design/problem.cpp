@@ -88,6 +88,10 @@ Problem MakeProblem(const Aircraft& aircraft, const ProblemSettings& settings, h
         fmt::format("problem.constraints.classes: \"{}\" is not a constraint of the problem.",
                     *unknown));
   }
+  if (const auto unknown = FindUnknownOff(constraints, settings.constraints)) {
+    throw std::invalid_argument(fmt::format(
+        "problem.constraints.off: \"{}\" is not a constraint of the problem.", *unknown));
+  }
   Problem p;
   p.aircraft = aircraft;
   p.settings = settings;
@@ -250,19 +254,84 @@ ChartEvaluation BandwidthChartPoint(const hq::Chart& chart, const hq::BandwidthR
   return e;
 }
 
+ObjectivePhase ObjectivePhaseOf(const Evaluation& ev) {
+  return !ev.feasible   ? ObjectivePhase::kFeasibility
+         : !ev.soft_met() ? ObjectivePhase::kSoft
+                          : ObjectivePhase::kObjective;
+}
+
+std::string_view ToString(ObjectivePhase phase) {
+  switch (phase) {
+    case ObjectivePhase::kFeasibility:
+      return "feasibility";
+    case ObjectivePhase::kSoft:
+      return "soft";
+    case ObjectivePhase::kObjective:
+      return "objective";
+  }
+  return "?";
+}
+
+void SumConstraints(Evaluation& ev, const ConstraintSettings& settings) {
+  ev.violation = 0.0;
+  ev.soft_violation = 0.0;
+  ev.objective_terms = 0.0;
+  ev.unknown_constraints = 0;
+  ev.unknown_soft = 0;
+  ev.feasible = true;
+  for (const auto& c : ev.constraints) {
+    if (!c.on) continue;
+    switch (c.cls) {
+      case ConstraintClass::kHard:
+        if (!c.known) {
+          ++ev.unknown_constraints;
+          ev.feasible = false;
+        } else if (c.value > 0.0) {
+          ev.violation += c.value;
+          ev.feasible = false;
+        }
+        break;
+      case ConstraintClass::kSoft:
+        if (!c.known) {
+          ++ev.unknown_soft;
+        } else {
+          ev.soft_violation += std::max(c.value, 0.0);
+        }
+        break;
+      case ConstraintClass::kObjective:
+        if (c.known) ev.objective_terms += settings.objective_weight * c.value;
+        break;
+      case ConstraintClass::kCheckOnly:
+        break;  // shown, not counted
+    }
+  }
+}
+
 ConstraintValue EvaluateConstraint(const ConstraintDefinition& d, const Problem& problem,
                                    const Evaluation& stages) {
-  ConstraintValue c = d.evaluate(problem, stages);
+  const ConstraintSettings& cs = problem.settings.constraints;
+  ConstraintValue c;
+  if (IsOn(d, cs)) {
+    c = d.evaluate(problem, stages);
+  } else {
+    c.known = false;
+    c.on = false;
+    c.detail = "switched off: not evaluated";
+  }
   c.name = d.id;
   c.kind = d.kind;
-  if (c.known && !std::isfinite(c.value)) {
+  if (c.known && !(std::isfinite(c.value) && std::isfinite(c.margin_unit))) {
     c.detail = fmt::format("unknown: the value is not a finite number ({}){}", c.value,
                            c.detail.empty() ? "" : "; " + c.detail);
     c.known = false;
     c.value = 0.0;
   }
+  // The design margin moves the Level 1 boundary: `value` is g to the moved boundary.
+  c.boundary_value = c.value;
+  c.value += cs.design_margin * c.margin_unit;
   c.feasible = c.known && c.value <= 0.0;
-  c.enforced = ClassOf(d, problem.settings.constraints) == ConstraintClass::kHard;
+  c.cls = ClassOf(d, cs);
+  c.enforced = c.on && c.cls == ConstraintClass::kHard;
   return c;
 }
 
@@ -378,7 +447,9 @@ Evaluation Evaluate(const Problem& problem, const Design& design, const Evaluate
 
   // Stage 5: the manoeuvres only some criteria read (the pedal pulse, the collective step).
   unsigned extra = 0;
-  for (const ConstraintDefinition& d : problem.constraints) extra |= d.manoeuvres;
+  for (const ConstraintDefinition& d : problem.constraints) {
+    if (IsOn(d, s.constraints)) extra |= d.manoeuvres;  // a switched-off criterion needs none
+  }
   // One extra manoeuvre: `share` of stage 5 from `before` on; false when it failed or was cancelled
   // (the status says which).
   auto simulate_extra = [&](const std::vector<StepInput>& inputs, SimulationOptions o,
@@ -445,18 +516,7 @@ Evaluation Evaluate(const Problem& problem, const Design& design, const Evaluate
     ev.constraints.push_back(EvaluateConstraint(d, problem, ev));
 
   ev.control_effort = ev.roll.control_effort + ev.pitch.control_effort;
-  ev.violation = 0.0;
-  ev.feasible = true;
-  for (const auto& c : ev.constraints) {
-    if (!c.enforced) continue;  // checked only: shown, not counted
-    if (!c.known) {
-      ++ev.unknown_constraints;
-      ev.feasible = false;
-    } else if (c.value > 0.0) {
-      ev.violation += c.value;
-      ev.feasible = false;
-    }
-  }
+  SumConstraints(ev, s.constraints);
   return finish();
 }
 

@@ -149,13 +149,27 @@ struct Evaluation {
   /// One value per definition of the problem's registry, in its order, when status == kOk.
   std::vector<ConstraintValue> constraints;
   double control_effort = 0;  ///< J, deg^2 s
-  double violation = 0;       ///< sum of max(g_j, 0) over the known constraints
+  double violation = 0;       ///< sum of max(g_j, 0) over the known hard constraints
   int unknown_constraints =
-      0;  ///< constraints that cannot be evaluated (each makes the design infeasible)
-  bool feasible = false;
-  /// The optimization objective: J when feasible, the sum of violations otherwise (the paper's two
-  /// formulations).
-  double objective() const { return feasible ? control_effort : violation; }
+      0;  ///< hard constraints that cannot be evaluated (each makes the design infeasible)
+  bool feasible = false;  ///< every hard constraint known and g <= 0
+  double soft_violation = 0;  ///< sum of max(g_j, 0) over the known soft constraints
+  int unknown_soft = 0;       ///< soft constraints that cannot be evaluated (each counts as unmet)
+  /// ConstraintSettings::objective_weight times the sum of g over the known objective-class
+  /// constraints, deg^2 s.
+  double objective_terms = 0;
+  /// Every soft constraint known and g <= 0.
+  bool soft_met() const { return unknown_soft == 0 && soft_violation <= 0.0; }
+  /// The objective phase's objective: J + objective_terms (J alone when no constraint is of the
+  /// objective class: the paper's).
+  double goal() const { return control_effort + objective_terms; }
+  /// The optimization objective of the phase this design is in by itself: the sum of hard
+  /// violations when infeasible, else the soft violations when a soft constraint is unmet, else
+  /// goal(). (The optimizer's phase can differ: it goes on to the objective when the soft
+  /// constraints cannot be met.)
+  double objective() const {
+    return !feasible ? violation : !soft_met() ? soft_violation : goal();
+  }
   double seconds = 0;  ///< wall time of the evaluation
   bool ok() const { return status == EvaluationStatus::kOk; }
 };
@@ -180,6 +194,25 @@ struct EvaluateOptions {
 /// satisfied), and `feasible` = known and g <= 0 (what the evaluation's feasibility counts).
 ConstraintValue EvaluateConstraint(const ConstraintDefinition& definition, const Problem& problem,
                                    const Evaluation& stages);
+
+/// The optimizer's phases (CONDUIT's): make the hard constraints hold, then the soft ones, then
+/// minimize the objective.
+enum class ObjectivePhase {
+  kFeasibility,  ///< minimize the sum of the hard constraints' violations
+  kSoft,         ///< minimize the soft ones' violations, the hard ones held
+  kObjective,    ///< minimize Evaluation::goal(), the hard and the met soft ones held
+};
+
+/// "feasibility", "soft", "objective" (what records store).
+std::string_view ToString(ObjectivePhase phase);
+
+/// The phase a design is in by itself: infeasible, soft constraints unmet, or neither.
+ObjectivePhase ObjectivePhaseOf(const Evaluation& ev);
+
+/// Sets an evaluation's violation, soft violation, objective terms, unknown counts and feasibility
+/// from its constraint values (their classes and whether they are on) and `settings`' objective
+/// weight.
+void SumConstraints(Evaluation& ev, const ConstraintSettings& settings);
 
 /// Evaluates one design: trim at the problem's condition, linearization, modes, both manoeuvres,
 /// bandwidths, charts (the stages shared by the constraints), then every definition of the

@@ -47,9 +47,13 @@ std::string ShowPoint(const Chart& chart, ChartPoint p) {
 // The Level 1-2 width seen from `origin` (a point of the Level 1/2 boundary, scaled axes) along
 // `dir` (towards the worse side, scaled axes). describe() names the origin in a note; it is called
 // only when there is one (Normalize runs inside the optimizer's evaluations).
+// A quickness chart's Level 2/3 cap counts only with `quickness_cap` (the foot on the Level 1/2
+// cap): elsewhere the caps are where the chart's domain ends, not handling-qualities boundaries
+// (distance.hpp), and a perpendicular from the curve near its left end would otherwise meet the
+// Level 2/3 cap a hair away and make the width nearly zero.
 template <typename Describe>
 LevelWidth FindLevelWidth(const Chart& chart, ScaledPoint origin, ScaledPoint dir,
-                          Describe describe) {
+                          bool quickness_cap, Describe describe) {
   LevelWidth r;
   if (!chart.level2) {
     r.method = WidthMethod::kUnit;
@@ -71,10 +75,13 @@ LevelWidth FindLevelWidth(const Chart& chart, ScaledPoint origin, ScaledPoint di
     }
     // Where the Level 2/3 polyline's own domain edge is a boundary of Level 3 too: a quickness
     // chart's cap (left of it is Level 3), a bandwidth boundary's downward continuation.
-    const ScaledPoint up{0.0, chart.kind == ChartKind::kQuickness ? 1.0 : -1.0};
-    const auto t = RayHit(origin, d, ToScaled(chart, pts.front()), up,
-                          std::numeric_limits<double>::infinity());
-    if (t) best = std::min(best, *t);
+    const bool quickness = chart.kind == ChartKind::kQuickness;
+    if (!quickness || quickness_cap) {
+      const ScaledPoint up{0.0, quickness ? 1.0 : -1.0};
+      const auto t = RayHit(origin, d, ToScaled(chart, pts.front()), up,
+                            std::numeric_limits<double>::infinity());
+      if (t) best = std::min(best, *t);
+    }
   }
   if (std::isfinite(best)) {
     r.width = best;
@@ -122,7 +129,8 @@ NormalizedDistance Normalize(const Chart& chart, ChartPoint point,
   // scaled axes, whatever side of the boundary the point is on.
   const ScaledPoint dir{to_level1.dg_dx * chart.x.distance_scale,
                         to_level1.dg_dy * chart.y.distance_scale};
-  LevelWidth w = FindLevelWidth(chart, ToScaled(chart, to_level1.foot), dir, [&] {
+  LevelWidth w = FindLevelWidth(chart, ToScaled(chart, to_level1.foot), dir,
+                                to_level1.element == FootElement::kCap, [&] {
     return "the foot for the point at " + ShowPoint(chart, point);
   });
   NormalizedDistance r;
@@ -159,7 +167,7 @@ std::vector<ChartPoint> ShiftedLevel1Boundary(const Chart& chart, double margin)
     // their sum is not zero.
     const double len = std::hypot(n.u, n.v);
     n = {n.u / len, n.v / len};
-    const double width = FindLevelWidth(chart, s[i], n, [i] {
+    const double width = FindLevelWidth(chart, s[i], n, false, [i] {
                            return fmt::format("vertex {} of the Level 1/2 boundary", i);
                          }).width;
     shifted.push_back(ToSi(chart, {s[i].u - margin * width * n.u, s[i].v - margin * width * n.v}));

@@ -30,46 +30,53 @@ std::string_view ToString(OptimizerStatus s) {
 }
 
 std::string OptimizerSummary::OneLine() const {
-  const bool effort = initial_feasible && final_feasible;
+  const bool effort = initial_feasible && final_feasible && phase == ObjectivePhase::kObjective;
   return fmt::format(
       "{} after {} iterations ({} rejected candidates, {} evaluations): {} {:.4g} -> {:.4g}{}, "
-      "final design {}",
+      "final design {}{}",
       ToString(status), iterations, rejected, function_evaluations,
       effort ? "control effort" : "objective", initial_objective, final_objective,
-      effort ? " deg^2 s" : "", final_feasible ? "feasible" : "INFEASIBLE");
+      effort ? " deg^2 s" : "", final_feasible ? "feasible" : "INFEASIBLE",
+      soft_unmet.empty() ? "" : ", soft constraints not met: " + soft_unmet);
 }
 
 namespace {
 
 constexpr double kBackoff = 1e-3;  // linearized constraints must hold with this margin (g units)
 
+// The approximate subproblem in scaled steps d (and slacks t for the violation rows):
+//   minimise  sum t + reg/2 |d|^2   (linear_objective: the feasibility and soft phases)
+//          or c.d + 1/2 d'H d       (the objective phase)
+//   subject to g_j + G_j d - t_j <= bound_j  (t_j only for the rows with a slack, t >= 0)
 struct Subproblem {
   int n = 0;  // free design variables (scaled steps d)
-  int m = 0;  // constraints
-  bool feasibility = false;
+  int m = 0;  // constraint rows
+  int slacks = 0;
+  bool linear_objective = false;
   Eigen::VectorXd c;  // objective gradient (scaled)
   Eigen::MatrixXd H;
   Eigen::VectorXd g;  // constraint values
   Eigen::MatrixXd G;  // constraint gradients (m x n, scaled)
+  std::vector<double> bound;
+  std::vector<int> slack;  // the row's slack index (after the n steps), or -1
   double regularization = 1e-3;
-  bool relaxed = false;
 };
 
 double SubObjective(unsigned nx, const double* x, double* grad, void* data) {
   const auto* s = static_cast<const Subproblem*>(data);
   try {
     const Eigen::Map<const Eigen::VectorXd> d(x, s->n);
-    if (!s->feasibility) {
+    if (!s->linear_objective) {
       const Eigen::VectorXd hd = s->H * d;
       if (grad) Eigen::Map<Eigen::VectorXd>(grad, s->n) = s->c + hd;
       return s->c.dot(d) + 0.5 * d.dot(hd);
     }
     // sum of slacks + a small regularization of the step.
     double f = 0.5 * s->regularization * d.squaredNorm();
-    for (int j = 0; j < s->m; ++j) f += x[s->n + j];
+    for (int j = 0; j < s->slacks; ++j) f += x[s->n + j];
     if (grad) {
       for (int i = 0; i < s->n; ++i) grad[i] = s->regularization * x[i];
-      for (int j = 0; j < s->m; ++j) grad[s->n + j] = 1.0;
+      for (int j = 0; j < s->slacks; ++j) grad[s->n + j] = 1.0;
     }
     (void)nx;
     return f;
@@ -83,23 +90,15 @@ void SubConstraints(unsigned m, double* result, unsigned nx, const double* x, do
   const auto* s = static_cast<const Subproblem*>(data);
   const Eigen::Map<const Eigen::VectorXd> d(x, s->n);
   for (unsigned j = 0; j < m; ++j) {
-    double v = s->g[j] + s->G.row(j).dot(d);
-    if (s->feasibility) {
-      // The same margin: aiming at g = 0 lands a linearization error short of it (the step then
-      // shrinks to nothing with the design still infeasible by 1e-7).
-      v += kBackoff - x[s->n + static_cast<int>(j)];
-    } else {
-      // Keep a small margin from the boundary (it absorbs linearization and gradient errors). In
-      // relaxed mode a nearly active constraint is only asked not to get worse, so that d = 0 stays
-      // feasible.
-      v += s->relaxed ? -std::max(-kBackoff, s->g[j]) : kBackoff;
-    }
+    const int t = s->slack[j];
+    double v = s->g[j] + s->G.row(j).dot(d) - s->bound[j];
+    if (t >= 0) v -= x[s->n + t];
     result[j] = v;
     if (grad) {
       double* row = grad + j * nx;
       for (unsigned i = 0; i < nx; ++i) row[i] = 0.0;
       for (int i = 0; i < s->n; ++i) row[i] = s->G(j, i);
-      if (s->feasibility) row[s->n + static_cast<int>(j)] = -1.0;
+      if (t >= 0) row[s->n + t] = -1.0;
     }
   }
 }
@@ -119,23 +118,81 @@ nlopt_algorithm ToNlopt(Algorithm a) {
 }  // namespace
 
 CandidateVerdict JudgeCandidate(const Evaluation& current, const Evaluation& candidate) {
+  return JudgeCandidate(current, candidate, ObjectivePhaseOf(current));
+}
+
+double PhaseObjective(const Evaluation& ev, ObjectivePhase phase) {
+  switch (phase) {
+    case ObjectivePhase::kFeasibility:
+      return ev.violation;
+    case ObjectivePhase::kSoft:
+      return ev.soft_violation;
+    case ObjectivePhase::kObjective:
+      return ev.goal();
+  }
+  return ev.objective();
+}
+
+CandidateVerdict JudgeCandidate(const Evaluation& current, const Evaluation& candidate,
+                                ObjectivePhase phase) {
   CandidateVerdict v;
   if (!candidate.ok()) {
     v.note = "candidate could not be evaluated";
-  } else if (candidate.unknown_constraints > 0) {
+    return v;
+  }
+  if (candidate.unknown_constraints > 0) {
     // An unknown constraint counts as violated: such a candidate is never accepted.
     v.note = "candidate has constraints that cannot be evaluated, counted as violated (" +
              UnknownConstraintsText(candidate) + ")";
-  } else if (current.feasible) {
-    v.accept = candidate.feasible && candidate.control_effort < current.control_effort;
-    if (!v.accept)
-      v.note =
-          candidate.feasible ? "candidate does not lower the effort" : "candidate is infeasible";
-  } else {
+    return v;
+  }
+  if (phase == ObjectivePhase::kFeasibility) {
     v.accept = candidate.feasible || candidate.violation < current.violation;
     if (!v.accept) v.note = "candidate does not reduce the constraint violation";
+    return v;
+  }
+  if (!candidate.feasible) {
+    v.note = "candidate is infeasible";
+    return v;
+  }
+  if (phase == ObjectivePhase::kSoft) {
+    v.accept = candidate.soft_met() || (candidate.unknown_soft <= current.unknown_soft &&
+                                        candidate.soft_violation < current.soft_violation);
+    if (!v.accept) v.note = "candidate does not reduce the soft constraints' violation";
+    return v;
+  }
+  // The objective phase: a soft constraint met stays met, one that could not be met gets no worse
+  // (it is held where the soft phase left it), and the objective must go down.
+  for (std::size_t j = 0; j < current.constraints.size() && j < candidate.constraints.size(); ++j) {
+    const ConstraintValue &a = current.constraints[j], &b = candidate.constraints[j];
+    if (a.on && a.cls == ConstraintClass::kObjective && a.known && !b.known) {
+      v.note = fmt::format("candidate's objective term {} cannot be evaluated", b.name);
+      return v;
+    }
+    if (!a.on || a.cls != ConstraintClass::kSoft || !a.known) continue;
+    if (!b.known || b.value > std::max(a.value, 0.0)) {
+      v.note = fmt::format("candidate loses the soft constraint {} ({:+.4g} -> {})", b.name,
+                           a.value, b.known ? fmt::format("{:+.4g}", b.value) : "unknown");
+      return v;
+    }
+  }
+  v.accept = candidate.goal() < current.goal();
+  if (!v.accept) {
+    v.note = candidate.objective_terms == 0.0 && current.objective_terms == 0.0
+                 ? "candidate does not lower the effort"
+                 : "candidate does not lower the objective";
   }
   return v;
+}
+
+std::string SoftUnmetText(const Evaluation& ev) {
+  std::string text;
+  for (const ConstraintValue& c : ev.constraints) {
+    if (!c.on || c.cls != ConstraintClass::kSoft || (c.known && c.value <= 0.0)) continue;
+    if (!text.empty()) text += ", ";
+    text += c.known ? fmt::format("{} (g {:+.4g})", c.name, c.value) : c.name + " (unknown)";
+  }
+  return text;
 }
 
 Optimizer::Optimizer(Problem problem, const Design& start, const OptimizerSettings& settings,
@@ -154,6 +211,8 @@ Optimizer::Optimizer(Problem problem, const Design& start, const OptimizerSettin
   EvaluateOptions eo;
   eo.progress = CancelCheck();
   current_ = std::make_unique<Evaluation>(Evaluate(problem_, start, eo));
+  phase_ = ObjectivePhaseOf(*current_);
+  summary_.phase = phase_;
   summary_.function_evaluations = 1;
   summary_.initial_feasible = current_->feasible;
   summary_.initial_objective = current_->objective();
@@ -195,7 +254,7 @@ IterationRecord RecordOfEvaluation(const Evaluation& ev, const std::string& kind
   r.objective = ev.ok() ? ev.objective() : 0.0;
   r.control_effort = ev.ok() ? ev.control_effort : 0.0;
   r.feasible = ev.ok() && ev.feasible;
-  r.phase = ev.feasible ? "effort" : "feasibility";
+  r.phase = ToString(ObjectivePhaseOf(ev));
   double mv = 0;
   for (const auto& c : ev.ok() ? ev.constraints : std::vector<ConstraintValue>{}) {
     r.constraints.push_back({c.name, c.value});
@@ -215,6 +274,12 @@ IterationRecord RecordOfEvaluation(const Evaluation& ev, const std::string& kind
 IterationRecord Optimizer::MakeRecord(const Evaluation& ev, const std::string& kind, bool accepted,
                                       const std::string& note) const {
   IterationRecord r = RecordOfEvaluation(ev, kind, accepted, settings_, note);
+  if (accepted && ev.ok()) {
+    // An accepted design is in the optimizer's phase (which has gone on to the objective when the
+    // soft constraints cannot be met).
+    r.phase = ToString(phase_);
+    r.objective = PhaseObjective(ev, phase_);
+  }
   r.k = accepted_;
   r.function_evaluations = summary_.function_evaluations;
   r.gradient_evaluations = summary_.gradient_evaluations;
@@ -232,7 +297,12 @@ void Optimizer::Finish(OptimizerStatus status, std::string message) {
   summary_.status = status;
   summary_.message = std::move(message);
   summary_.iterations = accepted_;
-  summary_.final_objective = current_->ok() ? current_->objective() : std::nan("");
+  summary_.final_objective = current_->ok() ? PhaseObjective(*current_, phase_) : std::nan("");
+  summary_.phase = phase_;
+  if (!summary_.soft_unmet.empty()) {
+    summary_.message += "; soft constraints not met (held no worse while the objective was "
+                        "minimized): " + summary_.soft_unmet;
+  }
   summary_.final_control_effort = current_->control_effort;
   summary_.final_feasible = current_->ok() && current_->feasible;
   summary_.wall_time_s =
@@ -267,7 +337,7 @@ bool Optimizer::ComputeGradient() {
 std::optional<Design> Optimizer::SolveSubproblem(double mu, std::string* why) const {
   std::string first;
   if (auto d = SolveSubproblem(mu, false, &first)) return d;
-  if (current_->feasible) {
+  if (phase_ != ObjectivePhase::kFeasibility) {
     if (auto d = SolveSubproblem(mu, true, why)) return d;
   }
   if (why->empty()) *why = first;
@@ -279,26 +349,45 @@ std::optional<Design> Optimizer::SolveSubproblem(double mu, bool relaxed, std::s
   const ProblemGradient& pg = *gradient_;
   Subproblem s;
   s.n = static_cast<int>(free_.size());
-  // The rows are the hard constraints; checked-only ones are neither constrained nor summed.
+  s.linear_objective = phase_ != ObjectivePhase::kObjective;
+  // The rows by phase: feasibility, the hard constraints with slacks; soft, the hard ones held and
+  // the soft ones with slacks; objective, the hard and the met soft ones held, the unmet soft ones
+  // no worse. Checked-only and switched-off constraints are neither constrained nor summed; an
+  // objective-class one is in the objective.
   std::vector<std::size_t> rows;
   for (std::size_t j = 0; j < ev.constraints.size(); ++j) {
-    if (ev.constraints[j].enforced) rows.push_back(j);
+    const ConstraintValue& c = ev.constraints[j];
+    if (!c.on || !c.known) continue;
+    const bool hard = c.cls == ConstraintClass::kHard;
+    const bool soft = c.cls == ConstraintClass::kSoft;
+    if (!hard && !(soft && phase_ != ObjectivePhase::kFeasibility)) continue;
+    const bool with_slack = phase_ == ObjectivePhase::kFeasibility ||
+                            (phase_ == ObjectivePhase::kSoft && soft);
+    rows.push_back(j);
+    // Keep a small margin from the boundary (it absorbs linearization and gradient errors; aiming
+    // at g = 0 lands a linearization error short of it). In relaxed mode a nearly active
+    // constraint is only asked not to get worse, so that d = 0 stays feasible; a soft constraint
+    // the soft phase could not meet is held where it is.
+    double bound = -kBackoff;
+    if (!with_slack && (relaxed || (soft && c.value > 0.0))) bound = std::max(-kBackoff, c.value);
+    s.bound.push_back(bound);
+    s.slack.push_back(with_slack ? s.slacks++ : -1);
   }
   s.m = static_cast<int>(rows.size());
-  s.feasibility = !ev.feasible;
+  const std::array<double, kNumDesignVariables> objective =
+      PhaseObjectiveGradient(pg, ev, phase_, problem_.settings.constraints.objective_weight);
   s.c.resize(s.n);
   s.G.resize(s.m, s.n);
   s.g.resize(s.m);
   for (int a = 0; a < s.n; ++a) {
     const auto i = static_cast<std::size_t>(free_[static_cast<std::size_t>(a)]);
-    s.c[a] = pg.objective[i] * scale_[i];
+    s.c[a] = objective[i] * scale_[i];
     for (int j = 0; j < s.m; ++j)
       s.G(j, a) = pg.constraints[rows[static_cast<std::size_t>(j)]][i] * scale_[i];
   }
   for (int j = 0; j < s.m; ++j) s.g[j] = ev.constraints[rows[static_cast<std::size_t>(j)]].value;
   s.H = hessian_;
-  s.relaxed = relaxed;
-  const int nx = s.n + (s.feasibility ? s.m : 0);
+  const int nx = s.n + s.slacks;
   std::vector<double> lo(static_cast<std::size_t>(nx)), hi(static_cast<std::size_t>(nx)),
       x(static_cast<std::size_t>(nx), 0.0);
   for (int a = 0; a < s.n; ++a) {
@@ -310,11 +399,14 @@ std::optional<Design> Optimizer::SolveSubproblem(double mu, bool relaxed, std::s
     hi[static_cast<std::size_t>(a)] =
         std::min(reach, (bounds_.upper[k] - ev.design[i]) / scale_[k]);
   }
-  for (int j = 0; j < (s.feasibility ? s.m : 0); ++j) {
-    const auto k = static_cast<std::size_t>(s.n + j);
+  for (int j = 0; j < s.m; ++j) {
+    const int t = s.slack[static_cast<std::size_t>(j)];
+    if (t < 0) continue;
+    const auto k = static_cast<std::size_t>(s.n + t);
     lo[k] = 0.0;
     hi[k] = 1e6;
-    x[k] = std::max(0.0, s.g[j] + kBackoff) + 1e-9;  // a feasible start for the slacks
+    // A feasible start for the slacks.
+    x[k] = std::max(0.0, s.g[j] - s.bound[static_cast<std::size_t>(j)]) + 1e-9;
   }
   nlopt_opt opt = nlopt_create(ToNlopt(settings_.algorithm), static_cast<unsigned>(nx));
   if (!opt) {
@@ -350,8 +442,12 @@ std::optional<Design> Optimizer::SolveSubproblem(double mu, bool relaxed, std::s
   std::vector<double> cv(static_cast<std::size_t>(s.m));
   SubConstraints(static_cast<unsigned>(s.m), cv.data(), static_cast<unsigned>(nx), x.data(),
                  nullptr, &s);
-  const double worst = cv.empty() ? -HUGE_VAL : *std::max_element(cv.begin(), cv.end());
-  if (!s.feasibility && worst > 1e-6) {
+  double worst = -HUGE_VAL;  // of the rows without a slack
+  for (int j = 0; j < s.m; ++j) {
+    if (s.slack[static_cast<std::size_t>(j)] < 0)
+      worst = std::max(worst, cv[static_cast<std::size_t>(j)]);
+  }
+  if (worst > 1e-6) {
     *why = fmt::format(
         "the approximate subproblem has no feasible step within the move limit (worst linearized "
         "constraint {:+.2e})",
@@ -366,6 +462,42 @@ std::optional<Design> Optimizer::SolveSubproblem(double mu, bool relaxed, std::s
                          bounds_.lower[k], bounds_.upper[k]);
   }
   return next;
+}
+
+ObjectivePhase Optimizer::NextPhase() const {
+  if (!current_->feasible) return ObjectivePhase::kFeasibility;
+  if (!soft_given_up_ && !current_->soft_met()) return ObjectivePhase::kSoft;
+  return ObjectivePhase::kObjective;
+}
+
+std::string Optimizer::GiveUpSoft(const std::string& why) {
+  soft_given_up_ = true;
+  summary_.soft_unmet = SoftUnmetText(*current_);
+  phase_ = ObjectivePhase::kObjective;
+  move_limit_ = settings_.use_move_limits ? settings_.move_limit_fraction : 10.0;
+  pending_note_ = fmt::format(
+      "the soft constraints cannot be met ({}): {}; going on with the objective, holding them no "
+      "worse",
+      why, summary_.soft_unmet);
+  return pending_note_;
+}
+
+void Optimizer::PrepareHessian() {
+  const int n = static_cast<int>(free_.size());
+  if (hessian_phase_ == phase_ && hessian_.rows() == n) return;
+  // Start each phase with H = lambda I sized so that the unconstrained step reaches the move
+  // limit.
+  const auto objective = PhaseObjectiveGradient(*gradient_, *current_, phase_,
+                                                problem_.settings.constraints.objective_weight);
+  double gnorm = 0;
+  for (int a = 0; a < n; ++a) {
+    const auto i = static_cast<std::size_t>(free_[static_cast<std::size_t>(a)]);
+    gnorm += std::pow(objective[i] * scale_[i], 2);
+  }
+  const double lambda =
+      std::max(std::sqrt(gnorm) / std::max(settings_.move_limit_fraction, 0.05), 1e-8);
+  hessian_ = lambda * Eigen::MatrixXd::Identity(n, n);
+  hessian_phase_ = phase_;
 }
 
 std::optional<IterationRecord> Optimizer::Step() {
@@ -386,47 +518,48 @@ std::optional<IterationRecord> Optimizer::Step() {
       return std::nullopt;
     }
   }
-  const std::string phase = current_->feasible ? "effort" : "feasibility";
   const int n = static_cast<int>(free_.size());
-  if (hessian_phase_ != phase || hessian_.rows() != n) {
-    // Start each phase with H = lambda I sized so that the unconstrained step reaches the move
-    // limit.
-    double gnorm = 0;
-    for (int a = 0; a < n; ++a) {
-      const auto i = static_cast<std::size_t>(free_[static_cast<std::size_t>(a)]);
-      gnorm += std::pow(gradient_->objective[i] * scale_[i], 2);
-    }
-    const double lambda =
-        std::max(std::sqrt(gnorm) / std::max(settings_.move_limit_fraction, 0.05), 1e-8);
-    hessian_ = lambda * Eigen::MatrixXd::Identity(n, n);
-    hessian_phase_ = phase;
-  }
   const double mu_max = settings_.use_move_limits ? settings_.move_limit_fraction : 10.0;
+  const double weight = problem_.settings.constraints.objective_weight;
+  // The end of a phase without a better design: the soft phase hands over to the objective (true);
+  // otherwise the run ends (false): converged in the objective phase, stalled in the feasibility
+  // phase.
+  auto end_phase = [&](const std::string& why) {
+    if (phase_ == ObjectivePhase::kSoft) {
+      GiveUpSoft(why);
+      return true;
+    }
+    Finish(phase_ == ObjectivePhase::kFeasibility ? OptimizerStatus::kStalled
+                                                  : OptimizerStatus::kConverged,
+           why);
+    return false;
+  };
   while (true) {
     if (!KeepGoing()) {
       Finish(OptimizerStatus::kCancelled, "stopped by the user");
       return std::nullopt;
     }
+    PrepareHessian();
     std::string why;
     const std::optional<Design> candidate = SolveSubproblem(move_limit_, &why);
     if (!candidate) {
       move_limit_ *= 0.5;
       if (move_limit_ < 1e-3 * mu_max) {
-        Finish(current_->feasible ? OptimizerStatus::kConverged : OptimizerStatus::kStalled, why);
+        if (end_phase(why)) continue;
         return std::nullopt;
       }
       continue;
     }
-    // A step too small to matter: converged (the approximate problem's optimum is here).
+    // A step too small to matter: the approximate problem's optimum is here (feasibility phase:
+    // no way to reduce the violations).
     double step = 0;
     for (int i : free_)
       step = std::max(step, std::abs((*candidate)[i] - current_->design[i]) /
                                 scale_[static_cast<std::size_t>(i)]);
     if (step < settings_.tolerance) {
-      // Feasible: an optimum of the approximate problem; infeasible: no way to reduce the
-      // violations.
-      Finish(current_->feasible ? OptimizerStatus::kConverged : OptimizerStatus::kStalled,
-             fmt::format("the approximate subproblem's step is below {:g}", settings_.tolerance));
+      if (end_phase(fmt::format("the approximate subproblem's step is below {:g}",
+                                settings_.tolerance)))
+        continue;
       return std::nullopt;
     }
     EvaluateOptions eo;
@@ -441,17 +574,26 @@ std::optional<IterationRecord> Optimizer::Step() {
       return std::nullopt;
     }
     const Evaluation& cur = *current_;
-    const auto [accept, note] = JudgeCandidate(cur, *next);
+    const auto [accept, note] = JudgeCandidate(cur, *next, phase_);
     if (!accept) {
       ++summary_.rejected;
-      IterationRecord rej = MakeRecord(
-          *next, "rejected", false,
-          fmt::format("{}; move limit {:.3g} -> {:.3g}", note, move_limit_, 0.5 * move_limit_));
+      const bool last = 0.5 * move_limit_ < 1e-3 * mu_max;
+      std::string rej_note =
+          fmt::format("{}; move limit {:.3g} -> {:.3g}", note, move_limit_, 0.5 * move_limit_);
+      IterationRecord rej = MakeRecord(*next, "rejected", false, "");
+      move_limit_ *= 0.5;
+      if (last && phase_ == ObjectivePhase::kSoft) {
+        // Said in this record: the soft phase ends here.
+        rej_note += "; " + GiveUpSoft(fmt::format("no candidate reduces their violation within a "
+                                                  "move limit of {:.2g}",
+                                                  move_limit_ * 2));
+        pending_note_.clear();
+      }
+      rej.note = rej_note + (rej.note.empty() ? "" : "; " + rej.note);
       rej.fallbacks = gradient_->fallbacks;  // the gradient this candidate was built on
       Emit(std::move(rej));
-      move_limit_ *= 0.5;
       if (move_limit_ < 1e-3 * mu_max) {
-        if (cur.feasible) {
+        if (phase_ == ObjectivePhase::kObjective) {
           // Feasible, and no feasible improvement even for tiny moves: a constrained optimum within
           // the accuracy of the gradients in use.
           Finish(OptimizerStatus::kConverged,
@@ -464,29 +606,32 @@ std::optional<IterationRecord> Optimizer::Step() {
                  fmt::format("no candidate reduces the violations within a move limit of {:.2g}",
                              move_limit_ * 2));
         }
-        return std::nullopt;
+        if (done()) return std::nullopt;
       }
       continue;
     }
     // Accepted.
-    const double old_objective = cur.objective();
-    const bool was_feasible = cur.feasible;
+    const ObjectivePhase old_phase = phase_;
+    const double old_objective = PhaseObjective(cur, phase_);
     const Design old_design = cur.design;
-    const std::array<double, kNumDesignVariables> old_grad = gradient_->objective;
+    const std::array<double, kNumDesignVariables> old_grad =
+        PhaseObjectiveGradient(*gradient_, cur, phase_, weight);
     // The record of this iteration says which constraints the step's gradient took from `full`.
     const std::vector<GradientFallback> step_fallbacks = gradient_->fallbacks;
     current_ = std::move(next);
     ++accepted_;
-    const bool phase_change = was_feasible != current_->feasible;
+    phase_ = NextPhase();
+    const bool phase_change = old_phase != phase_;
     const bool have_gradient = ComputeGradient();
     if (have_gradient && !phase_change) {
-      // Damped BFGS (Powell) on the objective in scaled free variables.
+      // Damped BFGS (Powell) on the phase's objective in scaled free variables.
+      const auto new_grad = PhaseObjectiveGradient(*gradient_, *current_, phase_, weight);
       Eigen::VectorXd s(n), y(n);
       for (int a = 0; a < n; ++a) {
         const auto i = static_cast<std::size_t>(free_[static_cast<std::size_t>(a)]);
         s[a] =
             (current_->design[static_cast<int>(i)] - old_design[static_cast<int>(i)]) / scale_[i];
-        y[a] = (gradient_->objective[i] - old_grad[i]) * scale_[i];
+        y[a] = (new_grad[i] - old_grad[i]) * scale_[i];
       }
       const Eigen::VectorXd hs = hessian_ * s;
       const double shs = s.dot(hs), sy = s.dot(y);
@@ -501,29 +646,42 @@ std::optional<IterationRecord> Optimizer::Step() {
       }
     }
     move_limit_ = std::min(mu_max, move_limit_ * 1.5);
-    IterationRecord rec =
-        MakeRecord(*current_, "iteration", true,
-                   phase_change ? "feasible: switching to the control-effort objective" : "");
+    std::string rec_note = pending_note_;
+    pending_note_.clear();
+    if (phase_change) {
+      const std::string what = phase_ == ObjectivePhase::kSoft
+                                   ? "feasible: switching to the soft constraints"
+                               : old_phase == ObjectivePhase::kSoft
+                                   ? "the soft constraints hold: switching to the objective"
+                                   : "feasible: switching to the control-effort objective";
+      rec_note = rec_note.empty() ? what : rec_note + "; " + what;
+    }
+    IterationRecord rec = MakeRecord(*current_, "iteration", true, rec_note);
     rec.fallbacks = step_fallbacks;
     Emit(rec);
     summary_.iterations = accepted_;
-    summary_.final_objective = current_->objective();
+    summary_.final_objective = PhaseObjective(*current_, phase_);
     summary_.final_control_effort = current_->control_effort;
     summary_.final_feasible = current_->feasible;
+    summary_.phase = phase_;
     summary_.wall_time_s = rec.wall_time_s;
+    const bool small_change = !phase_change &&
+                              std::abs(old_objective - summary_.final_objective) <
+                                  settings_.tolerance * std::max(1.0, std::abs(old_objective));
     if (!have_gradient) {
       Finish(KeepGoing() ? OptimizerStatus::kGradientFailed : OptimizerStatus::kCancelled,
              KeepGoing() ? "gradient at the new design failed: " + gradient_->message
                          : "stopped by the user");
-    } else if (!phase_change && current_->feasible &&
-               std::abs(old_objective - current_->objective()) <
-                   settings_.tolerance * std::max(1.0, std::abs(old_objective))) {
+    } else if (small_change && phase_ == ObjectivePhase::kObjective) {
       Finish(OptimizerStatus::kConverged,
-             fmt::format("the control effort changed by less than {:g} of its value",
+             fmt::format("the {} changed by less than {:g} of its value",
+                         current_->objective_terms == 0.0 ? "control effort" : "objective",
                          settings_.tolerance));
     } else if (accepted_ >= settings_.max_iterations) {
       Finish(OptimizerStatus::kMaxIterations,
              fmt::format("reached the limit of {} iterations", settings_.max_iterations));
+    } else if (small_change && phase_ == ObjectivePhase::kSoft) {
+      GiveUpSoft(fmt::format("their violation changed by less than {:g}", settings_.tolerance));
     }
     return history_.back();
   }

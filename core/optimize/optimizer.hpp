@@ -1,7 +1,11 @@
 #pragma once
 /// \file
-/// A steppable optimizer over the design, two-phase like the paper: minimise the sum of
-/// constraint violations while the design is infeasible, then the control effort.
+/// A steppable optimizer over the design in CONDUIT's phases (the paper's two when no constraint is
+/// soft or an objective): minimise the sum of the hard constraints' violations while the design is
+/// infeasible (feasibility), then the soft constraints' with the hard ones held (soft), then the
+/// control effort plus the objective-class constraints' g with the hard and met soft ones held
+/// (objective). A soft constraint that cannot be met does not stop the run: the objective phase
+/// follows, holding it no worse, and the record and summary say so.
 ///
 /// Method: sequential approximate optimization with move limits, in the spirit of the paper's FSQP
 /// runs and of its Taylor-series discussion (Eq. (12)). At the current accepted design X_k
@@ -59,6 +63,18 @@ struct CandidateVerdict {
 };
 CandidateVerdict JudgeCandidate(const Evaluation& current, const Evaluation& candidate);
 
+/// The verdict in `phase`: feasibility, a lower hard violation (or feasible); soft, feasible and a
+/// lower soft violation (or every soft constraint met); objective, feasible, every soft constraint
+/// the current design meets still met and every other no worse, and a lower Evaluation::goal().
+CandidateVerdict JudgeCandidate(const Evaluation& current, const Evaluation& candidate,
+                                ObjectivePhase phase);
+
+/// The objective of `phase` at `ev`: the hard violation, the soft violation, or ev.goal().
+double PhaseObjective(const Evaluation& ev, ObjectivePhase phase);
+
+/// The soft constraints `ev` does not meet with their g, ", "-separated ("" if none).
+std::string SoftUnmetText(const Evaluation& ev);
+
 /// Summary of a run so far (Ceres style).
 struct OptimizerSummary {
   OptimizerStatus status = OptimizerStatus::kRunning;
@@ -73,6 +89,10 @@ struct OptimizerSummary {
   double final_control_effort = 0;
   bool initial_feasible = false;
   bool final_feasible = false;  ///< checked by rotorhq's own evaluation
+  ObjectivePhase phase = ObjectivePhase::kFeasibility;  ///< the phase the run is (or ended) in
+  /// The soft constraints the soft phase could not meet (SoftUnmetText when it gave up), "" if
+  /// none: the objective was minimized with them held no worse.
+  std::string soft_unmet;
   double wall_time_s = 0;
   /// Time spent in the gradients (ComputeProblemGradient), summed over the run: wall clock, CPU
   /// time of the stepping thread, and the part of that CPU time spent in the two quickness
@@ -141,6 +161,14 @@ class Optimizer {
     return [this](double, double) { return KeepGoing(); };
   }
   bool ComputeGradient();
+  // The phase of the current design: feasibility until feasible, then soft until the soft
+  // constraints hold (or the soft phase gave up), then objective.
+  ObjectivePhase NextPhase() const;
+  // Ends the soft phase without its constraints met: the objective phase follows, holding them no
+  // worse. Returns the note that says so (also kept for the next record).
+  std::string GiveUpSoft(const std::string& why);
+  // A fresh Hessian approximation at the start of each phase.
+  void PrepareHessian();
   IterationRecord MakeRecord(const Evaluation& ev, const std::string& kind, bool accepted,
                              const std::string& note) const;
   /// Appends `r` to the history and passes it to the record callback.
@@ -158,7 +186,10 @@ class Optimizer {
   std::vector<int> free_;  // indices of free variables
   std::array<double, kNumDesignVariables> scale_{};
   Eigen::MatrixXd hessian_;  // BFGS approximation in scaled free variables
-  std::string hessian_phase_;
+  std::optional<ObjectivePhase> hessian_phase_;
+  ObjectivePhase phase_ = ObjectivePhase::kFeasibility;
+  bool soft_given_up_ = false;
+  std::string pending_note_;  // for the next accepted record (the end of the soft phase)
   double move_limit_ = 0.4;
   std::vector<IterationRecord> history_;
   OptimizerSummary summary_;
