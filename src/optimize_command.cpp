@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/optimize/margin_search.hpp"
 #include "core/optimize/optimizer.hpp"
 #include "sessions/journal.hpp"
 #include "sessions/session.hpp"
@@ -20,14 +21,6 @@
 #include "src/report.hpp"
 
 namespace rotorhq::cli {
-
-// The largest constraint value of a record (0 when it holds none).
-double MaxConstraint(const IterationRecord& r) {
-  std::optional<double> max_g;
-  for (const ConstraintSample& g : r.constraints)
-    if (!max_g || g.value > *max_g) max_g = g.value;
-  return max_g.value_or(0.0);
-}
 
 Json OptimizationToJson(const Optimizer& opt) {
   Json j;
@@ -45,6 +38,9 @@ Json OptimizationToJson(const Optimizer& opt) {
   j["status"] = std::string(ToString(s.status));
   j["message"] = s.message;
   j["summary"] = s.OneLine();
+  j["phase"] = std::string(ToString(s.phase));
+  j["soft_unmet"] = s.soft_unmet;
+  j["design_margin"] = opt.problem().settings.constraints.design_margin;
   j["function_evaluations"] = s.function_evaluations;
   j["gradient_evaluations"] = s.gradient_evaluations;
   j["wall_time_s"] = s.wall_time_s;
@@ -74,6 +70,8 @@ struct OptimizeOptions {
   bool json = false;
   bool quiet = false;
   bool no_save = false;
+  bool max_margin = false;                          ///< the design-margin search instead
+  std::optional<double> margin_tolerance_percent;  ///< its bracket tolerance
   std::string session;
 };
 
@@ -176,7 +174,130 @@ class SessionRecorder {
   std::string error_;
 };
 
+Json TrialToJson(const MarginTrial& t) {
+  return {{"margin", t.margin},
+          {"margin_percent", 100 * t.margin},
+          {"met", t.met},
+          {"status", std::string(ToString(t.summary.status))},
+          {"iterations", t.summary.iterations},
+          {"function_evaluations", t.summary.function_evaluations},
+          {"control_effort_deg2_s", t.control_effort},
+          {"wall_time_s", t.summary.wall_time_s},
+          {"message", t.summary.message},
+          {"design", DesignToJson(t.design)}};
+}
+
+// optimize --max-margin: the largest design margin every hard constraint can still meet, by
+// complete optimizations (core/optimize/margin_search.hpp); the design at it is re-evaluated and
+// checked, and saved to the session with that margin.
+int RunMaxMargin(const OptimizeOptions& o, const ProblemOptions& po) {
+  const Case c =
+      o.no_save ? LoadCaseForCommand(o.session) : LoadCaseForWriting(o.session, "rotorhq optimize");
+  const OptimizerSettings s = SettingsFor(c.session, o);
+  const Problem p = MakeProblem(c, po);
+  MarginSearchOptions mo;
+  if (o.margin_tolerance_percent) {
+    if (!(*o.margin_tolerance_percent > 0.0 && *o.margin_tolerance_percent <= 50.0))
+      throw UsageError("--margin-tolerance must be in (0, 50] %.");
+    mo.tolerance = *o.margin_tolerance_percent / 100.0;
+  }
+  sessions::ClearStopRequest();
+  sessions::InstallStopSignalHandlers();
+  sessions::InstallInterruptHandler();
+  std::atomic<bool> cancel{false}, finished{false};
+  std::thread watcher([&] {
+    while (!finished.load()) {
+      if (sessions::StopRequested()) {
+        cancel.store(true);
+        break;
+      }
+      usleep(20000);
+    }
+  });
+  if (!o.json && !o.quiet) {
+    fmt::print(
+        "Design-margin search for {}: complete optimizations ({} subproblems, {} quickness "
+        "gradients) at margins from 0 to {:g} %, bisected to {:g} %, each warm-started from the "
+        "last optimum met\n",
+        c.label, ToString(s.algorithm), ToString(s.roll_quickness_gradient),
+        100 * mo.max_margin, 100 * mo.tolerance);
+    std::fflush(stdout);
+  }
+  const MarginSearchResult r = FindMaxDesignMargin(
+      p, c.design(), s, c.session.bounds, mo,
+      [&](const MarginTrial& t, int i) {
+        if (o.json || o.quiet) return;
+        fmt::print("  optimization {:>2}: margin {:5.1f} %  {}  {:>3} iterations  J {:8.4f} deg^2 s  "
+                   "{:6.1f} s  ({}: {})\n",
+                   i + 1, 100 * t.margin, t.met ? "met    " : "NOT MET", t.summary.iterations,
+                   t.control_effort, t.summary.wall_time_s, ToString(t.summary.status),
+                   t.summary.message);
+        std::fflush(stdout);
+      },
+      &cancel);
+  finished = true;
+  watcher.join();
+  // The design found, evaluated again at its margin: rotorhq's own check of the result.
+  Problem at = p;
+  at.settings.constraints.design_margin = r.max_margin;
+  const Evaluation ev = Evaluate(at, r.design);
+  const bool checked = r.status == MarginSearchStatus::kOk && ev.ok() && ev.feasible;
+  std::string saved;
+  if (!o.no_save && !c.session_path.empty() && checked) {
+    sessions::Session session = c.session;
+    session.design = r.design;
+    session.problem.constraints.design_margin = r.max_margin;
+    IterationRecord rec = RecordOfEvaluation(
+        ev, "evaluation", true, s,
+        fmt::format("design-margin search: largest margin met {:.1f} % ({} optimizations, {:.0f} s)",
+                    100 * r.max_margin, r.trials.size(), r.wall_time_s));
+    int k = 0;
+    for (const auto& h : session.history) k = std::max(k, h.k);
+    rec.k = k;
+    session.history.push_back(rec);
+    sessions::SaveSession(session, c.session_path);
+    saved = fmt::format("saved session {} with the design and a {:.1f} % design margin",
+                        c.session_path, 100 * r.max_margin);
+  }
+  if (o.json) {
+    Json j;
+    j["case"] = c.label;
+    j["status"] = std::string(ToString(r.status));
+    j["max_margin"] = r.max_margin;
+    j["max_margin_percent"] = 100 * r.max_margin;
+    j["not_met_margin"] = r.not_met ? Json(*r.not_met) : Json(nullptr);
+    j["message"] = r.message;
+    j["wall_time_s"] = r.wall_time_s;
+    j["trials"] = Json::array();
+    for (const auto& t : r.trials) j["trials"].push_back(TrialToJson(t));
+    j["design"] = DesignToJson(r.design);
+    j["checked_feasible_at_margin"] = checked;
+    if (ev.ok()) j["control_effort_deg2_s"] = ev.control_effort;
+    if (!saved.empty()) j["session"] = c.session_path;
+    fmt::print("{}\n", j.dump(2));
+  } else if (!o.quiet) {
+    fmt::print("\n{} ({:.1f} s in all)\n", r.message, r.wall_time_s);
+    if (r.status == MarginSearchStatus::kOk || r.status == MarginSearchStatus::kCancelled) {
+      fmt::print("  design at {:.1f} %:", 100 * r.max_margin);
+      for (int i = 0; i < kNumDesignVariables; ++i)
+        fmt::print(" {} {:.5g}", DesignTable()[static_cast<std::size_t>(i)].name, r.design[i]);
+      fmt::print("\n  evaluated again at that margin: {}{}\n",
+                 !ev.ok()      ? "FAILED: " + ev.message
+                 : ev.feasible ? "every hard constraint met"
+                               : "INFEASIBLE (" + UnknownConstraintsText(ev) + ")",
+                 ev.ok() ? fmt::format(", control effort {:.4f} deg^2 s", ev.control_effort) : "");
+    }
+    if (!saved.empty()) fmt::print("  {}\n", saved);
+  }
+  if (sessions::StopRequested()) return 128 + sessions::StopSignal();
+  if (r.status == MarginSearchStatus::kFailed) return kExitNumerical;
+  if (r.status == MarginSearchStatus::kInfeasibleAtZero) return kExitNumerical;
+  if (r.status == MarginSearchStatus::kCancelled) return 130;
+  return checked ? kExitOk : kExitNumerical;
+}
+
 int RunOptimize(const OptimizeOptions& o, const ProblemOptions& po) {
+  if (o.max_margin) return RunMaxMargin(o, po);
   // Held for the whole run: a workbench (or another optimize) must not write the session meanwhile.
   const Case c =
       o.no_save ? LoadCaseForCommand(o.session) : LoadCaseForWriting(o.session, "rotorhq optimize");
@@ -209,9 +330,12 @@ int RunOptimize(const OptimizeOptions& o, const ProblemOptions& po) {
       fmt::print("  every iteration is journalled to {} as it is made\n",
                  sessions::JournalPath(c.session_path));
     }
-    fmt::print(
-        "  start: {} {:.4f}{}\n", opt.current().feasible ? "control effort" : "sum of violations",
-        opt.current().objective(), opt.current().feasible ? " deg^2 s, feasible" : ", infeasible");
+    fmt::print("  start: phase {}, objective {:.4f}{}\n", ToString(opt.summary().phase),
+               opt.current().objective(),
+               opt.current().feasible ? " (feasible)" : " (sum of hard violations, infeasible)");
+    fmt::print("  (phases: feasibility = the hard constraints' violations, soft = the soft ones', "
+               "objective = the control effort{})\n",
+               opt.current().objective_terms != 0.0 ? " + weighted objective-class g" : "");
     std::fflush(stdout);
   }
   // The signal handlers only set a flag (async-signal-safe); this watcher turns it into a
@@ -231,9 +355,9 @@ int RunOptimize(const OptimizeOptions& o, const ProblemOptions& po) {
     if (!rec) break;
     if (!o.json && !o.quiet) {
       if (tty) fmt::print(stderr, "\r\033[K");
-      const double max_g = MaxConstraint(*rec);
-      fmt::print("  iteration {:>3}: {} {:10.4f}  max g {:+.4f}  {}  {:5.1f} s{}\n", rec->k,
-                 rec->feasible ? "effort    " : "violations", rec->objective, max_g,
+      const double max_g = rec->max_violation;
+      fmt::print("  iteration {:>3}: {:<11} {:10.4f}  hard max(g,0) {:.4f}  {}  {:5.1f} s{}\n", rec->k,
+                 rec->phase, rec->objective, max_g,
                  rec->feasible ? "feasible  " : "INFEASIBLE", rec->wall_time_s,
                  rec->note.empty() ? "" : "  (" + rec->note + ")");
       for (const auto& f : rec->fallbacks) {
@@ -290,7 +414,8 @@ void RegisterOptimizeCommand(CLI::App& app, Runner& selected) {
   auto po = std::make_shared<ProblemOptions>();
   auto* cmd = app.add_subcommand(
       "optimize",
-      "Optimize the design: minimise violations while infeasible, then the control effort");
+      "Optimize the design in phases: the hard constraints' violations while infeasible, then the "
+      "soft constraints', then the control effort (with any objective-class constraints)");
   cmd->add_option("--gradients", o->gradients,
                   "quickness gradient method: full, full-central, tf3, tf21, tf31, ss4, ss10, ss14 "
                   "(default: the session's; tf3)");
@@ -318,6 +443,12 @@ void RegisterOptimizeCommand(CLI::App& app, Runner& selected) {
   cmd->add_flag("--no-save", o->no_save,
                 "with --session: do not journal the iterations or save the session");
   cmd->add_flag("--json", o->json, "print the iteration record as JSON");
+  cmd->add_flag("--max-margin", o->max_margin,
+                "design-margin optimization: the largest design margin at which every hard "
+                "constraint can still be met (complete optimizations, bisected), and the design "
+                "at it");
+  cmd->add_option("--margin-tolerance", o->margin_tolerance_percent,
+                  "with --max-margin: stop bisecting when the bracket is below this, % (default 1)");
   cmd->add_flag("--quiet", o->quiet, "no progress output");
   AddProblemOptions(cmd, *po);
   cmd->callback([&selected, o, po] { selected = [o, po] { return RunOptimize(*o, *po); }; });

@@ -90,7 +90,7 @@ MarginSearchResult FindMaxDesignMargin(const Problem& problem, const Design& sta
 
 /// A search on a thread of its own. Start() returns at once; the wake-up function is called (from
 /// the worker's thread) after each trial and at the end; the controller then reads progress() and,
-/// once done(), result(). Cancel() stops the optimization in progress soon after.
+/// once done(), result(). Cancel() stops the search at the end of the iteration in progress.
 class MarginSearchWorker {
  public:
   MarginSearchWorker() = default;

@@ -30,7 +30,8 @@ std::string_view ToString(OptimizerStatus s) {
 }
 
 std::string OptimizerSummary::OneLine() const {
-  const bool effort = initial_feasible && final_feasible && phase == ObjectivePhase::kObjective;
+  const bool effort = initial_phase == ObjectivePhase::kObjective &&
+                      phase == ObjectivePhase::kObjective && final_feasible;
   return fmt::format(
       "{} after {} iterations ({} rejected candidates, {} evaluations): {} {:.4g} -> {:.4g}{}, "
       "final design {}{}",
@@ -212,7 +213,7 @@ Optimizer::Optimizer(Problem problem, const Design& start, const OptimizerSettin
   eo.progress = CancelCheck();
   current_ = std::make_unique<Evaluation>(Evaluate(problem_, start, eo));
   phase_ = ObjectivePhaseOf(*current_);
-  summary_.phase = phase_;
+  summary_.phase = summary_.initial_phase = phase_;
   summary_.function_evaluations = 1;
   summary_.initial_feasible = current_->feasible;
   summary_.initial_objective = current_->objective();
@@ -257,8 +258,9 @@ IterationRecord RecordOfEvaluation(const Evaluation& ev, const std::string& kind
   r.phase = ToString(ObjectivePhaseOf(ev));
   double mv = 0;
   for (const auto& c : ev.ok() ? ev.constraints : std::vector<ConstraintValue>{}) {
+    if (!c.on) continue;  // switched off: no value
     r.constraints.push_back({c.name, c.value});
-    mv = std::max(mv, c.value);
+    if (c.enforced && c.known) mv = std::max(mv, c.value);  // the hard constraints' violation
   }
   r.max_violation = mv;
   r.gradient_method = GradientMethodLabel(settings);
@@ -649,11 +651,15 @@ std::optional<IterationRecord> Optimizer::Step() {
     std::string rec_note = pending_note_;
     pending_note_.clear();
     if (phase_change) {
-      const std::string what = phase_ == ObjectivePhase::kSoft
-                                   ? "feasible: switching to the soft constraints"
-                               : old_phase == ObjectivePhase::kSoft
-                                   ? "the soft constraints hold: switching to the objective"
-                                   : "feasible: switching to the control-effort objective";
+      const bool any_soft = std::any_of(
+          current_->constraints.begin(), current_->constraints.end(),
+          [](const ConstraintValue& c) { return c.on && c.cls == ConstraintClass::kSoft; });
+      const std::string what =
+          phase_ == ObjectivePhase::kSoft ? "feasible: switching to the soft constraints"
+          : old_phase == ObjectivePhase::kSoft
+              ? "the soft constraints hold: switching to the objective"
+          : any_soft ? "feasible, and the soft constraints hold already: switching to the objective"
+                     : "feasible: switching to the control-effort objective";
       rec_note = rec_note.empty() ? what : rec_note + "; " + what;
     }
     IterationRecord rec = MakeRecord(*current_, "iteration", true, rec_note);

@@ -90,6 +90,7 @@ struct OptimizerSummary {
   bool initial_feasible = false;
   bool final_feasible = false;  ///< checked by rotorhq's own evaluation
   ObjectivePhase phase = ObjectivePhase::kFeasibility;  ///< the phase the run is (or ended) in
+  ObjectivePhase initial_phase = ObjectivePhase::kFeasibility;  ///< the starting design's
   /// The soft constraints the soft phase could not meet (SoftUnmetText when it gave up), "" if
   /// none: the objective was minimized with them held no worse.
   std::string soft_unmet;

@@ -78,13 +78,16 @@ struct IterationRecord {
   std::string kind = "iteration";  ///< "iteration" | "rejected" | "evaluation"
   bool accepted = true;
   Design design;
-  double objective = 0;       ///< J when feasible, sum of violations otherwise
+  double objective = 0;  ///< the phase's: hard violations, soft violations, or J (+ objective g)
   double control_effort = 0;  ///< J, deg^2 s
-  double max_violation = 0;   ///< max(g_j, 0)
+  double max_violation = 0;   ///< max(g_j, 0) over the hard constraints
   bool feasible = false;
-  std::string phase;  ///< "feasibility" (minimise violations) or "effort"
-  /// g of every evaluated constraint, keyed by id, in evaluation order (empty when the design could
-  /// not be evaluated).
+  /// The optimizer's phase: "feasibility" (the hard constraints' violations), "soft" (the soft
+  /// ones'), "objective" (the control effort and any objective-class g); records written before
+  /// the phases have "effort" for "objective".
+  std::string phase;
+  /// g of every evaluated constraint (switched-off ones have none), keyed by id, in evaluation
+  /// order (empty when the design could not be evaluated).
   std::vector<ConstraintSample> constraints;
   std::string gradient_method;  ///< of the quickness constraints, e.g. "tf3"
   int function_evaluations =

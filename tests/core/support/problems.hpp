@@ -14,6 +14,13 @@ inline Problem DefaultProblem() {
   return p;
 }
 
+/// DefaultProblem() with StandardConstraints(): the paper's and the criteria beyond it.
+inline Problem StandardProblem() {
+  Problem p = DefaultProblem();
+  p.constraints = StandardConstraints();
+  return p;
+}
+
 /// DefaultProblem() and its evaluation at DefaultDesign(), computed once per test executable.
 struct DefaultCase {
   Problem problem = DefaultProblem();
