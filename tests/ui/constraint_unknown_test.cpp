@@ -34,17 +34,23 @@ TEST(ConstraintUnknown, RowsFromAnEvaluationWithAnUnknownConstraint) {
             ConstraintState::kSatisfied);
 }
 
-// A criterion the evaluation reports but does not enforce keeps that in its row (the panel shows it
-// as "check"); every other row stays a constraint of the optimization.
-TEST(ConstraintUnknown, RowsCarryWhetherAConstraintIsEnforced) {
+// A criterion the problem only checks keeps that class in its row (the panel shows it as "check"),
+// taken from the problem's settings; every other row stays a hard constraint of the optimization.
+TEST(ConstraintUnknown, RowsCarryTheProblemsClass) {
   Evaluation ev = *testing::DefaultEvaluation();
   const std::size_t checked = DefaultConstraints().IndexOf(kClosedLoopStability);
-  ev.constraints[checked].enforced = false;
   Problem p;
   p.charts = testing::BuiltInCharts();
+  p.constraints = StandardConstraints();  // the evaluation's: the paper's and the checked criteria
+  p.settings.constraints.classes[std::string(kClosedLoopStability)] = ConstraintClass::kCheckOnly;
   const auto rows = ConstraintRows(p, ev, OptimizerSettings{});
   ASSERT_EQ(rows.size(), ev.constraints.size());
-  for (std::size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(rows[i].enforced, i != checked) << i;
+  const std::size_t paper = DefaultConstraints().size();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i].cls, i == checked || i >= paper ? ConstraintClass::kCheckOnly
+                                                      : ConstraintClass::kHard)
+        << i;
+  }
   Snapshot s = testing::SyntheticSnapshot();
   s.constraints = rows;
   s.status.out_of_date = false;

@@ -63,10 +63,10 @@ TEST(RealEvaluation, SnapshotCarriesTheEvaluation) {
       EXPECT_EQ(row.value_text, fmt::format("ratio {:.3f}", *r.ev->pitch_due_to_roll.ratio));
     }
     if (row.name == kRollQuickness || row.name == kPitchQuickness) {
-      EXPECT_TRUE(row.enforced);
+      EXPECT_EQ(row.cls, ConstraintClass::kHard);
     }
     if (row.name == kYawQuickness) {
-      EXPECT_FALSE(row.enforced);
+      EXPECT_EQ(row.cls, ConstraintClass::kCheckOnly);
     }
   }
   ASSERT_EQ(s.charts.size(), 6u);  // the four of the paper, then yaw quickness and bandwidth
@@ -151,7 +151,7 @@ TEST(RealEvaluation, AsciiMonochromeFrameIsAsciiAndStillMarksStates) {
   int checked = 0;
   for (std::size_t i = 0; i < r.ev->constraints.size(); ++i) {
     const auto& c = r.ev->constraints[i];
-    const std::string name(ConstraintNames()[i]);
+    const std::string name = c.name;  // (the evaluation has more than the paper's names)
     bool shown = false;
     for (const char* g : {"X ", "! ", "+ "}) shown |= Contains(text, g + name);
     if (!shown) continue;  // folded into the "N more" line

@@ -229,7 +229,7 @@ TEST(RenderFit, PageKeysStopAtTheEndsOfTheConstraintList) {
 TEST(RenderFit, AViolatedCheckedCriterionIsNotAViolation) {
   Snapshot s = testing::SixChartSnapshot();
   for (ConstraintRow& c : s.constraints)
-    if (c.enforced && c.state == ConstraintState::kViolated) c.state = ConstraintState::kSatisfied;
+    if (c.cls == ConstraintClass::kHard && c.state == ConstraintState::kViolated) c.state = ConstraintState::kSatisfied;
   s.summary.feasible = true;
   s.summary.violation = 0;
   s.status.out_of_date = false;

@@ -90,7 +90,7 @@ inline ConstraintRow SyntheticConstraint(const char* name, const char* short_nam
   c.gradient = grad;
   c.value_text = value;
   c.detail = detail;
-  c.enforced = enforced;
+  c.cls = enforced ? ConstraintClass::kHard : ConstraintClass::kCheckOnly;
   return c;
 }
 

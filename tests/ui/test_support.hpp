@@ -5,6 +5,7 @@
 
 #include <map>
 #include <memory>
+#include <set>
 
 #include "core/design/problem.hpp"
 #include "sessions/spec_file.hpp"
@@ -18,12 +19,22 @@ inline const hq::ChartSet& BuiltInCharts() {
 }
 
 inline std::shared_ptr<const Evaluation> EvaluateCached(const Problem& problem, const Design& d) {
-  // Evaluations of the same design are reused across the tests of one program (each takes ~0.1 s).
-  static std::vector<std::pair<Design, std::shared_ptr<const Evaluation>>> cache;
-  for (const auto& [design, ev] : cache)
-    if (design == d) return ev;
+  // Evaluations of the same design and constraint settings are reused across the tests of one
+  // program (each takes ~0.1 s).
+  struct Key {
+    Design design;
+    ConstraintClasses classes;
+    std::set<std::string, std::less<>> off;
+    double margin = 0;
+    bool operator==(const Key&) const = default;
+  };
+  static std::vector<std::pair<Key, std::shared_ptr<const Evaluation>>> cache;
+  const ConstraintSettings& cs = problem.settings.constraints;
+  const Key key{d, cs.classes, cs.off, cs.design_margin};
+  for (const auto& [k, ev] : cache)
+    if (k == key) return ev;
   auto ev = std::make_shared<const Evaluation>(Evaluate(problem, d));
-  cache.emplace_back(d, ev);
+  cache.emplace_back(key, ev);
   return ev;
 }
 
@@ -57,6 +68,7 @@ class SyncEvaluator final : public Evaluator {
     if (!pending_) return false;
     EvaluationResult r;
     r.design = pending_->design;
+    r.problem = pending_->problem;
     r.tag = pending_->tag;
     r.evaluation = EvaluateCached(*pending_->problem, pending_->design);
     results_.push_back(std::move(r));

@@ -84,13 +84,19 @@ Design Controller::ShownDesign() const {
 
 const EvaluationResult* Controller::Cached(const Design& d) const {
   for (auto it = cache_.rbegin(); it != cache_.rend(); ++it)
+    if (it->design == d && it->problem == wb_->problem()) return &*it;
+  return nullptr;
+}
+
+const EvaluationResult* Controller::CachedOfAnyProblem(const Design& d) const {
+  for (auto it = cache_.rbegin(); it != cache_.rend(); ++it)
     if (it->design == d) return &*it;
   return nullptr;
 }
 
 void Controller::Remember(EvaluationResult r) {
   for (auto it = cache_.begin(); it != cache_.end(); ++it) {
-    if (it->design == r.design) {
+    if (it->design == r.design && it->problem == r.problem) {
       cache_.erase(it);
       break;
     }
@@ -144,7 +150,7 @@ bool Controller::Poll() {
       Error(fmt::format("evaluation failed: {}", r.error));
     } else if (r.evaluation && !r.evaluation->ok()) {
       Warn(fmt::format("{}: {}", ToString(r.evaluation->status), r.evaluation->message));
-    } else if (r.evaluation && r.design == wb_->design()) {
+    } else if (r.evaluation && r.design == wb_->design() && r.problem == wb_->problem()) {
       wb_->RecordEvaluation(*r.evaluation);
     }
     Remember(std::move(r));
@@ -158,7 +164,8 @@ bool Controller::Poll() {
   // simulation: a few ms, so not worth a trip to the worker).
   for (EvaluationResult& r : cache_) {
     const OptimizerSettings& st = wb_->settings();
-    if (r.design == want && r.evaluation && r.evaluation->ok() && services_.overlay &&
+    if (r.design == want && r.problem == wb_->problem() && r.evaluation && r.evaluation->ok() &&
+        services_.overlay &&
         (!r.overlay_done || r.overlay_roll != st.roll_quickness_gradient ||
          r.overlay_pitch != st.pitch_quickness_gradient)) {
       ComputeOverlay(r);
@@ -167,7 +174,8 @@ bool Controller::Poll() {
   }
   if (!Cached(want)) {
     const auto in_flight = services_.evaluator->InFlight();
-    if (!in_flight || !(*in_flight == want)) {
+    if (!in_flight || !(*in_flight == want) || requested_problem_ != wb_->problem()) {
+      requested_problem_ = wb_->problem();
       services_.evaluator->Request({wb_->problem(), want, wb_->settings(), Describe(want), tag_});
       changed = true;
     }
@@ -186,7 +194,11 @@ Snapshot Controller::MakeSnapshot(const DisplayCaps& display, int tick) const {
   src.shown_design = ShownDesign();
   const EvaluationResult* r = Cached(src.shown_design);
   src.out_of_date = r == nullptr;
+  // Until it is evaluated: the last design shown, of this problem or (after a class or margin
+  // edit) of the one before, marked out of date.
+  if (!r) r = CachedOfAnyProblem(src.shown_design);
   if (!r && last_shown_) r = Cached(*last_shown_);
+  if (!r && last_shown_) r = CachedOfAnyProblem(*last_shown_);
   if (!r && !cache_.empty()) r = &cache_.back();
   if (r) {
     src.evaluation = r->evaluation.get();

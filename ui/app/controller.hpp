@@ -84,7 +84,11 @@ class Controller {
   /// The design the panels show (the current design, or the history entry being browsed).
   Design ShownDesign() const;
   /// The cached evaluation of `d`, if any.
+  /// The cached evaluation of `d` for the problem now, if any.
   const EvaluationResult* Cached(const Design& d) const;
+  /// The newest cached evaluation of `d` for any problem (shown out of date while the problem's
+  /// own is computed).
+  const EvaluationResult* CachedOfAnyProblem(const Design& d) const;
   /// The last status message and its severity.
   const std::string& message() const { return message_; }
   Severity severity() const { return severity_; }
@@ -93,7 +97,7 @@ class Controller {
   bool confirming() const { return confirm_.has_value(); }
 
  private:
-  enum class PromptKind { kValue, kSaveAs, kOpen };
+  enum class PromptKind { kValue, kSaveAs, kOpen, kMargin };
   struct Prompt {
     PromptKind kind;
     int var = 0;
@@ -127,6 +131,18 @@ class Controller {
   /// Pages the constraint list (PgUp PgDn) by `direction`, stopping at its first and last page.
   void PageConstraints(int direction);
   void Nudge(int direction);
+  /// J / K: the constraint row the class and on-off keys act on.
+  void SelectConstraint(int direction);
+  /// c / C: the selected constraint's next / previous class (kConstraintClasses' order).
+  void CycleConstraintClass(int direction);
+  /// e: switches the selected constraint on or off.
+  void ToggleConstraint();
+  /// The design margin prompt's text (percent) taken: an error sentence, or std::nullopt when set.
+  std::optional<std::string> SubmitMargin(const std::string& text);
+  /// The selected constraint's definition (the problem's registry), or null for an empty one.
+  const ConstraintDefinition* SelectedConstraint() const;
+  /// "pitch quickness: soft, L1 +23 % / shifted +13 %": the selected row in words.
+  std::string DescribeConstraint() const;
   /// u (undo) or Ctrl-R (redo).
   void UndoRedo(bool redo);
   void Save(const std::string& path, bool then_quit);
@@ -181,6 +197,8 @@ class Controller {
   std::function<double()> clock_;        ///< SetClock; null: std::chrono::steady_clock
   std::vector<EvaluationResult> cache_;  ///< most recently used last
   std::optional<Design> last_shown_;     ///< the design of the evaluation the panels showed last
+  std::shared_ptr<const Problem> requested_problem_;  ///< of the last evaluation requested
+  std::shared_ptr<const Problem> optimizer_problem_;  ///< of the prepared optimizer run
   std::uint64_t tag_ = 1;  ///< document generation: results of a closed document are dropped
   std::string message_;
   Severity severity_ = Severity::kInfo;

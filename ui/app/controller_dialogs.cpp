@@ -25,6 +25,12 @@ PromptView Controller::PromptPanel() const {
                          FormatShort(wb_->document().bounds.lower[i], 4),
                          FormatShort(wb_->document().bounds.upper[i], 4),
                          FormatValue(wb_->design()[prompt_->var]));
+  } else if (prompt_->kind == PromptKind::kMargin) {
+    p.label = "design margin [%] =";
+    p.hint = fmt::format(
+        "0 .. {} % of the Level 1-2 width, now {} %; Enter accepts, Esc cancels",
+        FormatShort(100 * kMaxDesignMargin, 3),
+        FormatShort(100 * wb_->problem()->settings.constraints.design_margin, 3));
   } else if (prompt_->kind == PromptKind::kSaveAs) {
     p.label = "save as:";
     p.hint = "Enter saves, Esc cancels";
@@ -195,6 +201,16 @@ void Controller::SubmitPrompt() {
       prompt_.reset();
       last_edit_ = fmt::format("{} = {}", VarName(p.var), FormatValue(v));
       Info(fmt::format("{} set to {}", VarName(p.var), FormatValue(v)));
+      return;
+    }
+    case PromptKind::kMargin: {
+      if (auto err = SubmitMargin(p.text)) {
+        refuse(*err, ParseNumber(p.text).value
+                         ? fmt::format("0 .. {} %", FormatShort(100 * kMaxDesignMargin, 3))
+                         : *err);
+        return;
+      }
+      prompt_.reset();
       return;
     }
     case PromptKind::kSaveAs: {

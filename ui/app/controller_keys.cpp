@@ -1,6 +1,6 @@
-// The controller's key dispatch: design edits, view changes, history browsing; optimizer, file
-// and dialog keys are handed on (controller_optimizer.cpp, controller_files.cpp,
-// controller_dialogs.cpp).
+// The controller's key dispatch: design edits, view changes, history browsing; optimizer, file,
+// dialog and constraint keys are handed on (controller_optimizer.cpp, controller_files.cpp,
+// controller_dialogs.cpp, controller_constraints.cpp).
 #include <fmt/format.h>
 
 #include "ui/app/controller.hpp"
@@ -107,6 +107,21 @@ void Controller::HandleKey(const Key& key) {
                        DesignTable()[static_cast<std::size_t>(var)].unit));
       return;
     }
+    case U'J':
+    case U'K':
+      SelectConstraint(key.ch == U'J' ? +1 : -1);
+      return;
+    case U'c':
+    case U'C':
+      CycleConstraintClass(key.ch == U'c' ? +1 : -1);
+      return;
+    case U'e':
+      ToggleConstraint();
+      return;
+    case U'M':
+      if (!EditAllowed()) return;
+      prompt_ = Prompt{PromptKind::kMargin, 0, "", "", ""};
+      return;
     case U'u':
       UndoRedo(false);
       return;

@@ -27,6 +27,7 @@ bool Controller::TakeOptimizerEvents() {
           // The optimizer evaluated this design already; the overlay is a cheap linear simulation.
           EvaluationResult r;
           r.design = d;
+          r.problem = optimizer_problem_;
           r.evaluation = e.evaluation;
           r.tag = tag_;
           ComputeOverlay(r);
@@ -82,6 +83,7 @@ void Controller::PrepareOptimizer(const std::string& why) {
   opt.Prepare(wb_->problem(), wb_->design(), wb_->document().bounds, wb_->settings(),
               wb_->history());
   optimizer_design_ = wb_->design();
+  optimizer_problem_ = wb_->problem();
   optimizer_settings_ =
       sessions::StateToJson({wb_->design(), wb_->settings(), {}})["optimizer"].dump();
   run_start_k_ = CountsSoFar(wb_->history()).k;
@@ -131,6 +133,8 @@ void Controller::OptimizerCommand(char32_t key) {
       why = "from the design on screen (it was changed while paused)";
     } else if (settings_now != optimizer_settings_) {
       why = "with the new settings, from the design on screen (changed while paused)";
+    } else if (wb_->problem() != optimizer_problem_) {
+      why = "with the new constraint settings, from the design on screen (changed while paused)";
     }
   }
   const bool restart = !opt.prepared() || !why.empty();

@@ -20,7 +20,8 @@ EvalWorker::~EvalWorker() {
 void EvalWorker::Request(EvaluationRequest r) {
   {
     std::lock_guard lock(mu_);
-    if (running_ && running_->design == r.design && running_->tag == r.tag && !cancel_) {
+    if (running_ && running_->design == r.design && running_->problem == r.problem &&
+        running_->tag == r.tag && !cancel_) {
       pending_.reset();  // what is running already is what is wanted
       return;
     }
@@ -75,6 +76,7 @@ void EvalWorker::Loop() {
     }
     EvaluationResult result;
     result.design = job.design;
+    result.problem = job.problem;
     result.tag = job.tag;
     result.overlay_roll = job.settings.roll_quickness_gradient;
     result.overlay_pitch = job.settings.pitch_quickness_gradient;

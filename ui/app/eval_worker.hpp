@@ -32,6 +32,9 @@ struct EvaluationRequest {
 
 struct EvaluationResult {
   Design design;
+  /// The problem it was evaluated for: an evaluation of another problem (before a class or margin
+  /// edit) is not the design's evaluation now.
+  std::shared_ptr<const Problem> problem;
   std::shared_ptr<const Evaluation> evaluation;  ///< null when `error` is set
   std::optional<ModelResponses> overlay;
   /// Whether `overlay` was computed (it may still be empty), and for which gradient methods (the

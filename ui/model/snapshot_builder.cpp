@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/hq/normalize.hpp"
 #include "core/model/controls.hpp"
 #include "core/model/state.hpp"
 #include "core/model/units.hpp"
@@ -66,6 +67,31 @@ ChartView MakeChartView(const hq::Chart& chart, const ChartEvaluation* ce) {
   return v;
 }
 
+// "+23", never "-0".
+std::string Signed(double v, int decimals) {
+  const double scale = std::pow(10.0, decimals);
+  double r = std::round(v * scale) / scale;
+  if (r == 0) r = 0;  // -0 reads as a violation
+  return fmt::format("{:+.{}f}", r, decimals);
+}
+
+// The margins (-g) of `c` to the real Level 1 boundary and to the one the design margin `m` moved:
+// in % of the Level 1-2 width for normalized constraints, in g's units for the others.
+void SetMargins(ConstraintRow& r, const ConstraintValue& c, double m) {
+  if (!(m > 0) || !c.known || !c.on) return;
+  if (c.normalized) {
+    const std::string real = Signed(-100.0 * *c.normalized, 0);
+    const std::string shifted = Signed(-100.0 * (*c.normalized + m), 0);
+    r.margins = fmt::format("L1 {} % / shifted {} %", real, shifted);
+    r.margins_short = fmt::format("{} / {} %", real, shifted);
+    return;
+  }
+  const std::string real = Signed(-c.boundary_value, 3), shifted = Signed(-c.value, 3);
+  const std::string unit = r.unit == "-" ? std::string() : " " + r.unit;
+  r.margins = fmt::format("L1 {} / shifted {}{}", real, shifted, unit);
+  r.margins_short = fmt::format("{} / {}", real, shifted);
+}
+
 std::vector<double> Column(const Eigen::MatrixXd& m, int col, double offset, double scale) {
   std::vector<double> out;
   if (col < 0 || col >= m.cols()) return out;
@@ -86,6 +112,15 @@ ConstraintState Classify(double g, bool feasible) {
   if (!std::isfinite(g)) return ConstraintState::kUnknown;
   if (!feasible || g > 0) return ConstraintState::kViolated;
   return g > -kActiveBand ? ConstraintState::kActive : ConstraintState::kSatisfied;
+}
+
+std::string SoftUnmetNames(const Evaluation& ev) {
+  std::string text;
+  for (const ConstraintValue& c : ev.constraints) {
+    if (!c.on || c.cls != ConstraintClass::kSoft || (c.known && c.value <= 0.0)) continue;
+    text += (text.empty() ? "" : ", ") + c.name;
+  }
+  return text;
 }
 
 std::string BaseName(const std::string& path) {
@@ -137,11 +172,14 @@ std::vector<ConstraintRow> ConstraintRows(const Problem& problem, const Evaluati
     // An unknown constraint (a rotor mode that cannot be identified) has no g to show.
     r.g = c.known ? c.value : std::numeric_limits<double>::quiet_NaN();
     r.state = Classify(r.g, c.feasible);
-    r.enforced = c.enforced;
-    r.level = c.level;
-    r.detail = c.detail;
     const ConstraintKind kind = c.kind;
     const ConstraintDefinition* def = problem.constraints.Find(c.name);
+    // The problem's classes, not the evaluation's: after a class edit the row says the new class
+    // at once, while its values (of the evaluation) may still be out of date.
+    r.cls = def ? ClassOf(*def, problem.settings.constraints) : c.cls;
+    r.on = def ? IsOn(*def, problem.settings.constraints) : c.on;
+    r.level = c.level;
+    r.detail = c.detail;
     if (kind == ConstraintKind::kQuickness || kind == ConstraintKind::kBandwidth) {
       r.unit = std::string(1, '-');  // (not = "-": GCC 12 -O3 warns falsely, -Wrestrict, PR105329)
       const GradientMethod gm = def && def->axis == kLongitudinal
@@ -211,6 +249,16 @@ std::vector<ConstraintRow> ConstraintRows(const Problem& problem, const Evaluati
     }
     // The fallback first: it is what the user must not miss when the detail is cut to the width.
     if (!r.fallback.empty()) r.detail = r.fallback + (r.detail.empty() ? "" : "; " + r.detail);
+    if (!r.on || !c.on) {
+      // Not evaluated: no value to show, whatever the evaluation holds.
+      r.g = std::numeric_limits<double>::quiet_NaN();
+      r.state = ConstraintState::kUnknown;
+      r.value_text = "off";
+      r.level.reset();
+      r.detail = "switched off: not evaluated (e switches it on)";
+    } else {
+      SetMargins(r, c, problem.settings.constraints.design_margin);
+    }
     rows.push_back(std::move(r));
   }
   return rows;
@@ -280,6 +328,19 @@ Snapshot BuildSnapshot(const SnapshotSources& src) {
     ChartView cv = MakeChartView(problem.charts.Get(charts[c].chart_id),
                                  ev ? FindChartEvaluation(*ev, charts[c]) : nullptr);
     if (src.evaluation && !src.evaluation->ok()) cv.note = src.evaluation->message;
+    if (const ConstraintDefinition* d = problem.constraints.Find(charts[c].constraint);
+        d && !IsOn(*d, problem.settings.constraints)) {
+      cv.has_point = cv.has_foot = false;
+      cv.note = "switched off: not evaluated";
+    }
+    cv.design_margin = problem.settings.constraints.design_margin;
+    if (cv.design_margin > 0) {
+      try {
+        cv.shifted_level1 = hq::ShiftedLevel1Boundary(cv.chart, cv.design_margin);
+      } catch (const std::invalid_argument&) {
+        cv.shifted_level1.clear();  // a margin out of range never gets here (Validate)
+      }
+    }
     for (int k = std::max(0, end - kTrailLength); k < end; ++k) {
       if (doc.history[static_cast<std::size_t>(k)].design == src.shown_design) continue;
       const ChartMarks& marks = wb.marks()[static_cast<std::size_t>(k)];
@@ -293,6 +354,7 @@ Snapshot BuildSnapshot(const SnapshotSources& src) {
   s.compact_main = view.compact_main;
   s.compact_side = view.compact_side;
   s.constraint_page = view.constraint_page;
+  s.summary.design_margin = problem.settings.constraints.design_margin;
 
   if (ev) {
     // The record of the design shown (browsed, or the newest one of the current design).
@@ -313,7 +375,13 @@ Snapshot BuildSnapshot(const SnapshotSources& src) {
     s.summary.control_effort = ev->control_effort;
     s.summary.violation = ev->violation;
     s.summary.feasible = ev->feasible;
-    s.summary.phase = ev->feasible ? "effort" : "feasibility";
+    s.summary.phase = std::string(ToString(ObjectivePhaseOf(*ev)));
+    if (record && record->phase == ToString(ObjectivePhase::kObjective) &&
+        ObjectivePhaseOf(*ev) == ObjectivePhase::kSoft) {
+      // The optimizer gave up on the soft constraints and went on with the objective.
+      s.summary.phase = record->phase;
+      s.summary.soft_unmet = SoftUnmetNames(*ev);
+    }
     s.summary.evaluation_seconds = ev->seconds;
     s.time_history = TimeHistory(problem, *ev, view.maneuver, src.overlay);
   } else {
@@ -322,6 +390,8 @@ Snapshot BuildSnapshot(const SnapshotSources& src) {
       r.name = d.id;
       r.short_name = ShortName(d.id);
       r.state = ConstraintState::kUnknown;
+      r.cls = ClassOf(d, problem.settings.constraints);
+      r.on = IsOn(d, problem.settings.constraints);
       s.constraints.push_back(r);
     }
     if (src.evaluation && !src.evaluation->ok()) {
@@ -333,6 +403,8 @@ Snapshot BuildSnapshot(const SnapshotSources& src) {
     s.time_history.maneuver = view.maneuver == 0 ? "roll" : "pitch";
   }
 
+  s.selected_constraint = std::clamp(view.selected_constraint, 0,
+                                     std::max(0, static_cast<int>(s.constraints.size()) - 1));
   s.optimizer = src.optimizer;
   s.status = src.status;
   s.status.out_of_date = src.out_of_date;

@@ -32,6 +32,7 @@ struct ViewState {
   bool log = false;                   ///< the message log is open
   int log_scroll = 0;                 ///< wrapped lines scrolled back from its newest line
   int constraint_page = 0;            ///< Snapshot::constraint_page
+  int selected_constraint = 0;        ///< Snapshot::selected_constraint
   std::optional<int> history_cursor;  ///< browsing: the history entry shown
 };
 
@@ -71,6 +72,9 @@ std::vector<ConstraintRow> ConstraintRows(const Problem& problem, const Evaluati
 /// The time history of manoeuvre 0 (roll) or 1 (pitch), with the overlay when given.
 TimeHistoryView TimeHistory(const Problem& problem, const Evaluation& ev, int maneuver,
                             const ModelResponses* overlay);
+
+/// The soft constraints `ev` does not meet, by id, ", "-separated ("" if none).
+std::string SoftUnmetNames(const Evaluation& ev);
 
 /// "study.json" for "/path/to/study.json"; "" stays "".
 std::string BaseName(const std::string& path);

@@ -57,7 +57,7 @@ ChartMarks Workbench::NoMarks() const {
 }
 
 void Workbench::PushUndo(std::string what) {
-  undo_.push_back({doc_.design, doc_.optimizer, std::move(what)});
+  undo_.push_back({doc_.design, doc_.optimizer, doc_.problem, problem_, std::move(what)});
   if (undo_.size() > 500) undo_.erase(undo_.begin());
   redo_.clear();
   modified_ = true;
@@ -145,15 +145,90 @@ void Workbench::SetAlgorithm(Algorithm a) {
   doc_.optimizer.algorithm = a;
 }
 
+std::optional<std::string> Workbench::SetProblemSettings(const ProblemSettings& settings,
+                                                         const std::string& what) {
+  std::shared_ptr<const Problem> rebuilt;
+  try {
+    // The same charts and constraint registry: only the settings change (the charts a problem
+    // shows, charts_, stay those of its constraints).
+    rebuilt = std::make_shared<const Problem>(MakeProblem(
+        doc_.aircraft, settings, problem_->charts, "the session's charts", problem_->constraints));
+  } catch (const std::invalid_argument& e) {
+    return std::string(e.what());
+  }
+  PushUndo(what);
+  doc_.problem = settings;
+  problem_ = std::move(rebuilt);
+  return std::nullopt;
+}
+
+std::optional<std::string> Workbench::SetConstraintClass(std::string_view id, ConstraintClass c) {
+  const ConstraintDefinition* def = problem_->constraints.Find(id);
+  if (!def) return fmt::format("the problem has no constraint '{}'.", id);
+  if (ClassOf(*def, doc_.problem.constraints) == c) return std::nullopt;
+  ProblemSettings next = doc_.problem;
+  // Kept only where it differs from the default, as the session file keeps it.
+  if (c == def->default_class)
+    next.constraints.classes.erase(def->id);
+  else
+    next.constraints.classes[def->id] = c;
+  return SetProblemSettings(next, fmt::format("{} {}", id, ToString(c)));
+}
+
+std::optional<std::string> Workbench::SetConstraintOn(std::string_view id, bool on) {
+  const ConstraintDefinition* def = problem_->constraints.Find(id);
+  if (!def) return fmt::format("the problem has no constraint '{}'.", id);
+  if (IsOn(*def, doc_.problem.constraints) == on) return std::nullopt;
+  ProblemSettings next = doc_.problem;
+  if (on)
+    next.constraints.off.erase(def->id);
+  else
+    next.constraints.off.insert(def->id);
+  return SetProblemSettings(next, fmt::format("{} {}", id, on ? "on" : "off"));
+}
+
+std::optional<std::string> Workbench::SetDesignMargin(double margin) {
+  if (!std::isfinite(margin) || margin < 0 || margin > kMaxDesignMargin) {
+    return fmt::format("the design margin must be between 0 and {} %.",
+                       FormatShort(100 * kMaxDesignMargin, 3));
+  }
+  if (margin == doc_.problem.constraints.design_margin) return std::nullopt;
+  ProblemSettings next = doc_.problem;
+  next.constraints.design_margin = margin;
+  return SetProblemSettings(next,
+                            fmt::format("design margin {} %", FormatShort(100 * margin, 3)));
+}
+
+std::optional<std::string> Workbench::AdoptDesignAndMargin(const Design& d, double margin,
+                                                           const std::string& what) {
+  try {
+    ValidateDesign(d, doc_.bounds);
+    ValidateDesignPhysics(d);
+  } catch (const std::invalid_argument& e) {
+    return std::string(e.what());
+  }
+  if (margin == doc_.problem.constraints.design_margin) {
+    if (d == doc_.design) return std::nullopt;
+    PushUndo(what);
+  } else {
+    if (auto err = SetDesignMargin(margin)) return err;
+    undo_.back().what = what;  // one edit: the margin's entry holds the design before it too
+  }
+  doc_.design = d;
+  return std::nullopt;
+}
+
 bool Workbench::Undo() { return Revert(undo_, redo_); }
 
 bool Workbench::Redo() { return Revert(redo_, undo_); }
 
 bool Workbench::Revert(std::vector<Edit>& from, std::vector<Edit>& to) {
   if (from.empty()) return false;
-  to.push_back({doc_.design, doc_.optimizer, from.back().what});
+  to.push_back({doc_.design, doc_.optimizer, doc_.problem, problem_, from.back().what});
   doc_.design = from.back().design;
   doc_.optimizer = from.back().settings;
+  doc_.problem = from.back().problem_settings;
+  problem_ = from.back().problem;
   from.pop_back();
   modified_ = true;
   return true;

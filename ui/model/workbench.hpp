@@ -80,6 +80,17 @@ class Workbench {
   void SetGradientMethod(GradientMethod m);
   void SetAlgorithm(Algorithm a);
 
+  /// Edits of the problem's constraint settings (undoable; the problem is rebuilt, so evaluations
+  /// of the old one no longer apply). An error sentence, changing nothing, for an id the problem
+  /// does not register or a margin outside 0 .. kMaxDesignMargin; std::nullopt on success.
+  std::optional<std::string> SetConstraintClass(std::string_view id, ConstraintClass c);
+  std::optional<std::string> SetConstraintOn(std::string_view id, bool on);
+  /// `margin` is a fraction (0.1 for 10 %).
+  std::optional<std::string> SetDesignMargin(double margin);
+  /// The design and the design margin together, as one edit (the design-margin search's result).
+  std::optional<std::string> AdoptDesignAndMargin(const Design& d, double margin,
+                                                  const std::string& what);
+
   /// Undo / redo of design and settings edits; false when there is nothing to undo / redo.
   bool Undo();
   bool Redo();
@@ -108,9 +119,15 @@ class Workbench {
   struct Edit {
     Design design;
     OptimizerSettings settings;
+    ProblemSettings problem_settings;
+    std::shared_ptr<const Problem> problem;  ///< built from problem_settings
     std::string what;
   };
   void PushUndo(std::string what);
+  /// Makes `settings` the document's problem settings (rebuilding the problem), pushing an undo
+  /// entry named `what`; an error sentence (and nothing changed) when the problem cannot be made.
+  std::optional<std::string> SetProblemSettings(const ProblemSettings& settings,
+                                                const std::string& what);
   /// Undo (from undo_ to redo_) or redo (the other way): the newest edit of `from` is reverted and
   /// the state it replaces goes onto `to`.
   bool Revert(std::vector<Edit>& from, std::vector<Edit>& to);

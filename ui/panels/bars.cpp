@@ -15,6 +15,10 @@ const std::vector<KeyHelp>& KeyHelpTable() {
       {"+ -", "nudge it by its step"},
       {"[ ]", "step ÷10 / ×10"},
       {"Enter", "type an exact value"},
+      {"J K", "select a constraint"},
+      {"c C", "cycle hard/soft/obj/check"},
+      {"e", "switch it on / off"},
+      {"M", "design margin in %"},
       {"u  Ctrl-R", "undo / redo"},
       {"← →  Tab", "prev. / next chart (page)"},
       {"PgUp PgDn", "page the constraint list"},
@@ -57,7 +61,7 @@ void DrawHeader(const Snapshot& s, CellView v) {
     marks.push_back(
         {fmt::format("HISTORY {}/{}", s.history.index + 1, s.history.count), th.history});
   const SummaryView& sm = s.summary;
-  std::string objective, objective_short, feasibility, feasibility_short, phase;
+  std::string objective, objective_short, feasibility, feasibility_short, phase, unmet;
   if (sm.evaluated && sm.failure.empty()) {
     objective = fmt::format("J {} deg²s", FormatValue(sm.control_effort));
     objective_short = fmt::format("J {}", FormatValue(sm.control_effort));
@@ -65,6 +69,7 @@ void DrawHeader(const Snapshot& s, CellView v) {
         sm.feasible ? "feasible" : fmt::format("infeasible Σg+ {}", FormatFixed(sm.violation, 3));
     feasibility_short = sm.feasible ? "feasible" : "infeasible";
     phase = sm.phase;
+    if (!sm.soft_unmet.empty()) unmet = "soft unmet: " + sm.soft_unmet;
   } else if (!sm.failure.empty()) {
     feasibility = feasibility_short = "evaluation failed";
   }
@@ -76,10 +81,14 @@ void DrawHeader(const Snapshot& s, CellView v) {
     return out;
   };
   const std::vector<std::string> forms = {
+      join({objective, feasibility, phase.empty() ? "" : "phase " + phase, unmet,
+            "optimizer " + state}),
+      join({objective, feasibility, phase, unmet, "opt. " + state}),
       join({objective, feasibility, phase.empty() ? "" : "phase " + phase, "optimizer " + state}),
       join({objective, feasibility, phase, "opt. " + state}),
       join({objective, feasibility, "opt. " + state}),
       join({objective_short, feasibility, "opt. " + state}),
+      join({objective_short, feasibility_short, phase, "opt. " + state}),
       join({objective_short, feasibility_short, "opt. " + state}),
       join({feasibility_short, "opt. " + state}),
       join({"opt. " + state}),

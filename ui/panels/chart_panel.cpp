@@ -310,6 +310,14 @@ void DrawChartPanel(const Snapshot& s, const ChartView& cv, CellView view, Frame
     }
   };
   if (chart.level2) draw_boundary(*chart.level2, th.boundary2, 1);
+  // The Level 1 boundary the design margin moved, dashed under the real one (which wins a shared
+  // cell's colour).
+  if (!cv.shifted_level1.empty()) {
+    std::vector<std::pair<double, double>> dots;
+    for (const hq::ChartPoint& p : cv.shifted_level1)
+      dots.emplace_back(m.Px(p.x * kx), m.Py(p.y * ky));
+    canvas.Polyline(dots, th.boundary1_shifted, 1, 2);
+  }
   draw_boundary(chart.level1, th.boundary1, 2);
   // The domain limit, dotted.
   if (quick && domain_start * kx > xr.lo) {
@@ -403,6 +411,39 @@ void DrawChartPanel(const Snapshot& s, const ChartView& cv, CellView view, Frame
           v.Set(plot.x + best.col + k, plot.y + best.row,
                 static_cast<char32_t>((*label)[static_cast<std::size_t>(k)]), ls.OnBg(bg));
         }
+        break;
+      }
+    }
+  }
+
+  // The shifted boundary's label ("L1-10%") on blank cells just beside it, nearest to its
+  // right-hand end (away from the caps, where the labels of the regions go less often).
+  if (!cv.shifted_level1.empty()) {
+    const std::string label = fmt::format("L1-{}%", FormatShort(100 * cv.design_margin, 3));
+    const int len = TextWidth(label);
+    auto blank = [&](int c, int r) {
+      if (c < 0 || r < 0 || c >= plot_cols || r >= plot_rows || canvas.Any(c, r)) return false;
+      if ((r == pc.row && c == pc.col) || (r == fc.row && c == fc.col)) return false;
+      const Cell* under = v.Get(plot.x + c, plot.y + r);
+      return under && under->ch == U' ';
+    };
+    bool placed = false;
+    for (auto it = cv.shifted_level1.rbegin(); it != cv.shifted_level1.rend() && !placed; ++it) {
+      const int c0 = static_cast<int>(std::lround(clampx(m.Px(it->x * kx)))) / 2;
+      const int r0 = static_cast<int>(std::lround(clampy(m.Py(it->y * ky)))) / 4;
+      for (const auto& [dc, dr] : {std::pair{-len, 1}, std::pair{-len, -1}, std::pair{1, 1},
+                                   std::pair{1, -1}, std::pair{-len - 1, 0}}) {
+        bool ok = true;
+        for (int k = 0; k < len && ok; ++k) ok = blank(c0 + dc + k, r0 + dr);
+        if (!ok) continue;
+        for (int k = 0; k < len; ++k) {
+          const Cell* under = v.Get(plot.x + c0 + dc + k, plot.y + r0 + dr);
+          const Color bg = under ? under->style.bg : Color::kDefault;
+          v.Set(plot.x + c0 + dc + k, plot.y + r0 + dr,
+                static_cast<char32_t>(label[static_cast<std::size_t>(k)]),
+                Style{th.boundary1_shifted, bg, kNone});
+        }
+        placed = true;
         break;
       }
     }

@@ -40,11 +40,35 @@ struct RowPlan {
   bool legend = false;
 };
 
+// Whether the optimizer works on the row's constraint (hard, soft or objective, and on).
+bool Optimized(const ConstraintRow& c) { return c.on && c.cls != ConstraintClass::kCheckOnly; }
+
 // Whether any row is a criterion reported only.
 bool AnyChecked(const Snapshot& s) {
-  return std::any_of(s.constraints.begin(), s.constraints.end(),
-                     [](const ConstraintRow& c) { return !c.enforced; });
+  return std::any_of(s.constraints.begin(), s.constraints.end(), [](const ConstraintRow& c) {
+    return c.on && c.cls == ConstraintClass::kCheckOnly;
+  });
 }
+
+// The class column: "hard", "soft", "obj", "check"; "off" for a constraint switched off.
+std::string ClassText(const ConstraintRow& c) {
+  if (!c.on) return "off";
+  switch (c.cls) {
+    case ConstraintClass::kHard:
+      return "hard";
+    case ConstraintClass::kSoft:
+      return "soft";
+    case ConstraintClass::kObjective:
+      return "obj";
+    case ConstraintClass::kCheckOnly:
+      return "check";
+  }
+  return "";
+}
+
+// How the margin column reads: -g to the boundary in force alone, or (with a design margin) to
+// the real Level 1 boundary and to the shifted one, long or short.
+enum class MarginForm { kSingle, kBothLong, kBothShort };
 
 RowPlan PlanRows(const Snapshot& s, int H) {
   const int n = static_cast<int>(s.constraints.size());
@@ -63,9 +87,9 @@ RowPlan PlanRows(const Snapshot& s, int H) {
   return p;
 }
 
-// The gradient column of a row: how its gradient is computed, or "check" for a criterion that is
-// reported only (the optimizer takes no gradient of it).
-std::string GradientText(const ConstraintRow& c) { return c.enforced ? c.gradient : "check"; }
+// The gradient column of a row: how its gradient is computed, or "-" for a criterion that is
+// reported only or switched off (the optimizer takes no gradient of it).
+std::string GradientText(const ConstraintRow& c) { return Optimized(c) ? c.gradient : "-"; }
 
 // The first of `forms` that fits `width` (empty when none does).
 std::string FirstFitting(const std::vector<std::string>& forms, int width) {
@@ -89,6 +113,10 @@ void DrawConstraintsPanel(const Snapshot& s, CellView view, Frame frame) {
   const Rect in = DrawDesignStateFrame(s, view, frame, "Constraints  g ≤ 0", &tag_edge);
   if (in.empty()) return;
   // The legend of "check": on the frame where it fits, else on a spare row (RowPlan).
+  if (s.summary.design_margin > 0) {
+    FrameTag(view, fmt::format("margin {} %", FormatShort(100 * s.summary.design_margin, 3)),
+             th.label, tag_edge);
+  }
   const int edge_before = tag_edge;
   if (AnyChecked(s)) FrameTag(view, "check: reported only", th.dim, tag_edge);
   const bool legend_on_frame = tag_edge != edge_before;
@@ -97,49 +125,89 @@ void DrawConstraintsPanel(const Snapshot& s, CellView view, Frame frame) {
 
   const int n = static_cast<int>(s.constraints.size());
   const bool wide = W >= 56;
-  // Column plan: the widest form whose columns all fit whole (a value is never cut): long names and
-  // the value column, then short names, then no value column.
-  auto name_width = [&](bool long_names) {
-    int w = 10;
-    for (const auto& c : s.constraints)
-      w = std::max(w, TextWidth(Disp(long_names ? c.name : c.short_name, uni)));
+  const bool both = s.summary.design_margin > 0;
+  // Column plan: the first of the forms below whose columns all fit whole (a value is never cut).
+  // The class column is always there; then, in order of what gives way first: long names, the
+  // value column, the long margins, the gradient column, the margins to both boundaries.
+  auto widest = [&](auto text) {
+    int w = 0;
+    for (const auto& c : s.constraints) w = std::max(w, TextWidth(Disp(text(c), uni)));
     return w;
   };
-  int value_width = 5;
-  for (const auto& c : s.constraints)
-    value_width = std::max(value_width, TextWidth(Disp(c.value_text, uni)));
-  bool long_names = wide;
-  int w_value = wide ? value_width : 0;
-  int w_name = name_width(long_names);
-  const int w_margin = wide ? 8 : 7, w_level = wide ? 5 : 2;
-  // "grad", "full", "tf21"; "full*" (a fallback from a low-order method) and "check" are never
-  // cut.
+  const int w_long_names = std::max(10, widest([](const ConstraintRow& c) { return c.name; }));
+  const int w_short_names =
+      std::max(10, widest([](const ConstraintRow& c) { return c.short_name; }));
+  const int value_width = std::max(5, widest([](const ConstraintRow& c) { return c.value_text; }));
+  const std::string both_long_title = "margin L1 / shifted", both_short_title = "L1 / shifted";
+  const int w_both_long = std::max(TextWidth(both_long_title),
+                                   widest([](const ConstraintRow& c) { return c.margins; }));
+  const int w_both_short = std::max(TextWidth(both_short_title),
+                                    widest([](const ConstraintRow& c) { return c.margins_short; }));
+  const int w_class = 5, w_level = wide ? 5 : 2;
+  // "grad", "full", "tf21"; "full*" (a fallback from a low-order method) is never cut.
   int w_grad_min = 4;
   for (const auto& c : s.constraints) {
     const std::string g = GradientText(c);
-    if (!c.enforced || g.find('*') != std::string::npos)
-      w_grad_min = std::max(w_grad_min, TextWidth(g));
+    if (g.find('*') != std::string::npos) w_grad_min = std::max(w_grad_min, TextWidth(g));
   }
-  auto needed = [&] {
-    return 2 + w_name + 1 + (w_value ? w_value + 1 : 0) + w_margin + 1 + w_level + 1 + w_grad_min;
+  struct Columns {
+    bool long_names, value;
+    MarginForm margin;
+    bool grad;
   };
-  if (wide && needed() > W) {
-    long_names = false;
-    w_name = name_width(false);
+  // With a design margin: the margins to both boundaries give way to the value column and the
+  // gradient only in their short form, and go (for the single margin) last.
+  const MarginForm kLong = MarginForm::kBothLong, kShort = MarginForm::kBothShort,
+                   kSingle = MarginForm::kSingle;
+  std::vector<Columns> forms;
+  if (both && wide) {
+    forms = {{true, true, kLong, true},    {false, true, kLong, true},
+             {true, true, kShort, true},   {false, true, kShort, true},
+             {false, false, kLong, true},  {false, false, kShort, true},
+             {false, false, kShort, false}, {false, false, kSingle, true}};
+  } else if (both) {
+    forms = {{false, false, kShort, true}, {false, false, kShort, false},
+             {false, false, kSingle, true}};
+  } else if (wide) {
+    forms = {{true, true, kSingle, true}, {false, true, kSingle, true},
+             {false, false, kSingle, true}};
+  } else {
+    forms = {{false, false, kSingle, true}};
   }
-  if (wide && needed() > W) w_value = 0;
+  forms.push_back({false, false, kSingle, false});
+  auto margin_width = [&](MarginForm mf) {
+    return mf == MarginForm::kBothLong    ? w_both_long
+           : mf == MarginForm::kBothShort ? w_both_short
+                                          : (wide ? 8 : 7);
+  };
+  auto needed = [&](const Columns& f) {
+    return 2 + (f.long_names ? w_long_names : w_short_names) + 1 + (f.value ? value_width + 1 : 0) +
+           margin_width(f.margin) + 1 + w_level + 1 + w_class + (f.grad ? 1 + w_grad_min : 0);
+  };
+  Columns cols = forms.back();
+  for (const Columns& f : forms) {
+    if (needed(f) <= W) {
+      cols = f;
+      break;
+    }
+  }
+  const bool long_names = cols.long_names;
+  const int w_name = long_names ? w_long_names : w_short_names;
+  const int w_value = cols.value ? value_width : 0;
+  const int w_margin = margin_width(cols.margin);
   int grad_width = w_grad_min;
   for (const auto& c : s.constraints) grad_width = std::max(grad_width, TextWidth(GradientText(c)));
-  const int w_grad = std::max(w_grad_min, std::min(wide ? std::max(12, grad_width) : grad_width,
-                                                   W - (needed() - w_grad_min)));
+  const int w_grad =
+      cols.grad ? std::max(w_grad_min, std::min(wide ? std::max(12, grad_width) : grad_width,
+                                                W - (needed(cols) - w_grad_min)))
+                : 0;
   // "full-central" where only "full-c" fits.
   auto grad_label = [&](const std::string& g) {
     const auto dash = g.find('-');
     if (TextWidth(g) <= w_grad || dash == std::string::npos) return g;
     return g.substr(0, dash + 2);
   };
-  const int fixed =
-      2 + w_name + 1 + (w_value ? w_value + 1 : 0) + w_margin + 1 + w_level + 1 + w_grad;
+  const int fixed = needed(cols) - (cols.grad ? w_grad_min - w_grad : 0);
   const bool show_detail = wide && W - fixed >= 16;
 
   const RowPlan plan = PlanRows(s, H);
@@ -149,9 +217,13 @@ void DrawConstraintsPanel(const Snapshot& s, CellView view, Frame frame) {
     ColumnTitles head{v, 2, y, th.label};
     head("constraint", w_name, false);
     if (w_value) head("value", w_value, true);
-    head("margin", w_margin, true);
+    head(cols.margin == MarginForm::kBothLong    ? both_long_title
+         : cols.margin == MarginForm::kBothShort ? both_short_title
+                                                 : std::string("margin"),
+         w_margin, true);
     head(wide ? "level" : "L", w_level, false);
-    head("grad", w_grad, false);
+    head("class", w_class, false);
+    if (w_grad) head("grad", w_grad, false);
     if (show_detail) head("detail", W - head.x, false);
     ++y;
   }
@@ -176,6 +248,11 @@ void DrawConstraintsPanel(const Snapshot& s, CellView view, Frame frame) {
     };
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return rank(a) > rank(b); });
     order.resize(static_cast<std::size_t>(std::max(0, keep)));
+    // The selected row (J K) stays in view in place of the farthest from violation.
+    const int sel = s.selected_constraint;
+    if (!order.empty() && sel >= 0 && sel < n &&
+        std::find(order.begin(), order.end(), sel) == order.end())
+      order.back() = sel;
     std::sort(order.begin(), order.end());
     hidden = n - static_cast<int>(order.size());
     shown = order;
@@ -185,9 +262,10 @@ void DrawConstraintsPanel(const Snapshot& s, CellView view, Frame frame) {
     if (y >= H - summary_rows) break;
     const ConstraintRow& c = s.constraints[static_cast<std::size_t>(i)];
     const Style st = StateStyle(th, c.state);
-    // A criterion reported only reads dim, and says "check" in the gradient column.
-    const Style text = s.status.out_of_date || !c.enforced ? th.dim : th.normal;
-    v.Set(0, y, StateGlyph(gl, c.state), s.status.out_of_date ? th.dim : st);
+    // A criterion reported only, or switched off, reads dim.
+    const Style text = s.status.out_of_date || !Optimized(c) ? th.dim : th.normal;
+    v.Set(0, y, c.on ? StateGlyph(gl, c.state) : U' ', s.status.out_of_date ? th.dim : st);
+    if (i == s.selected_constraint) v.Set(1, y, uni ? U'▸' : U'>', th.key);
     int x = 2;
     auto cell = [&](const std::string& t, int w, bool right, Style sty) {
       v.Text(x, y, right ? PadLeft(t, w) : PadRight(t, w), sty);
@@ -196,10 +274,19 @@ void DrawConstraintsPanel(const Snapshot& s, CellView view, Frame frame) {
     cell(Disp(long_names ? c.name : c.short_name, uni), w_name, false, text);
     if (w_value) cell(Disp(c.value_text, uni), w_value, true, th.dim);
     const bool known = c.state != ConstraintState::kUnknown;
-    cell(known ? FormatFixed(-c.g, 3) : "", w_margin, true, s.status.out_of_date ? th.dim : st);
+    const std::string both_text = cols.margin == MarginForm::kBothLong ? c.margins : c.margins_short;
+    const std::string margin_text = !known                              ? std::string()
+                                    : cols.margin == MarginForm::kSingle ? FormatFixed(-c.g, 3)
+                                    : both_text.empty()                  ? FormatFixed(-c.g, 3)
+                                                                         : both_text;
+    cell(Disp(margin_text, uni), w_margin, true, s.status.out_of_date ? th.dim : st);
     cell(c.level ? fmt::format("L{}", *c.level) : "", w_level, false,
          c.level ? th.level[std::clamp(*c.level, 0, 3)] : th.dim);
-    cell(grad_label(GradientText(c)), w_grad, false, c.enforced ? th.dim : th.label);
+    cell(ClassText(c), w_class, false,
+         !c.on || s.status.out_of_date ? th.dim
+         : c.cls == ConstraintClass::kHard ? th.normal
+                                           : th.label);
+    if (w_grad) cell(grad_label(GradientText(c)), w_grad, false, th.dim);
     if (show_detail) cell(FitWords(Disp(c.detail, uni), W - x), W - x, false, th.dim);
     ++y;
   }
@@ -251,10 +338,17 @@ void DrawConstraintsPanel(const Snapshot& s, CellView view, Frame frame) {
       const std::string feas = sm.feasible ? fmt::format("{} feasible", uni ? "✓" : "+")
                                            : fmt::format("{} infeasible, Σg+ {}", uni ? "✗" : "X",
                                                          FormatFixed(sm.violation, 3));
+      const std::string unmet =
+          sm.soft_unmet.empty() ? std::string() : fmt::format("  soft unmet: {}", sm.soft_unmet);
       const std::vector<std::string> forms = {
+          fmt::format("J {} deg²s  {}  objective {}  phase {}{}", FormatValue(sm.control_effort),
+                      feas, FormatValue(sm.objective), sm.phase, unmet),
+          fmt::format("J {} deg²s  {}  phase {}{}", FormatValue(sm.control_effort), feas, sm.phase,
+                      unmet),
           fmt::format("J {} deg²s  {}  objective {}  phase {}", FormatValue(sm.control_effort),
                       feas, FormatValue(sm.objective), sm.phase),
           fmt::format("J {} deg²s  {}  phase {}", FormatValue(sm.control_effort), feas, sm.phase),
+          fmt::format("J {}  {}  {}", FormatValue(sm.control_effort), feas, sm.phase),
           fmt::format("J {}  {}", FormatValue(sm.control_effort), feas),
       };
       line = forms.back();

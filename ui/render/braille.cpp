@@ -27,6 +27,21 @@ void BrailleCanvas::Set(int px, int py, Color color, int layer) {
 
 void BrailleCanvas::Line(double x0, double y0, double x1, double y1, Color color, int layer,
                          int dash) {
+  DashState state;
+  Segment(x0, y0, x1, y1, color, layer, dash, state);
+}
+
+void BrailleCanvas::Polyline(const std::vector<std::pair<double, double>>& points, Color color,
+                             int layer, int dash) {
+  DashState state;
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    Segment(points[i - 1].first, points[i - 1].second, points[i].first, points[i].second, color,
+            layer, dash, state);
+  }
+}
+
+void BrailleCanvas::Segment(double x0, double y0, double x1, double y1, Color color, int layer,
+                            int dash, DashState& state) {
   if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1)) return;
   // Clip grossly outside coordinates so the step count stays bounded.
   const double lim = 4.0 * (dot_width() + dot_height()) + 16.0;
@@ -37,7 +52,9 @@ void BrailleCanvas::Line(double x0, double y0, double x1, double y1, Color color
   y1 = clampd(y1);
   const double dx = x1 - x0, dy = y1 - y0;
   const int steps = std::max(1, static_cast<int>(std::ceil(std::max(std::abs(dx), std::abs(dy)))));
-  int last_x = INT32_MIN, last_y = INT32_MIN, count = 0;
+  int& last_x = state.last_x;
+  int& last_y = state.last_y;
+  int& count = state.count;
   for (int i = 0; i <= steps; ++i) {
     const double t = static_cast<double>(i) / steps;
     const int px = static_cast<int>(std::lround(x0 + t * dx));

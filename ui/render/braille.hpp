@@ -5,7 +5,9 @@
 /// ASCII buffer the cells fall back to ' . : (CellBuffer transliterates them), which keeps plots
 /// readable.
 
+#include <climits>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "ui/render/cell_buffer.hpp"
@@ -27,6 +29,10 @@ class BrailleCanvas {
   /// A straight line between two dot positions (rounded to dots). `dash` > 0 draws `dash` dots on,
   /// `dash` off; 0 is solid.
   void Line(double x0, double y0, double x1, double y1, Color color, int layer = 0, int dash = 0);
+  /// Lines through `points` (dot positions, x then y), the dash pattern running on across the
+  /// vertices (so that a dense curve is dashed, not restarted solid at each of its points).
+  void Polyline(const std::vector<std::pair<double, double>>& points, Color color, int layer,
+                int dash);
   /// Whether any dot of cell (col, row) is set.
   bool Any(int col, int row) const;
   /// The dot bits of cell (col, row) (bit layout of U+2800).
@@ -36,6 +42,15 @@ class BrailleCanvas {
   void Draw(CellView& view, int x, int y, std::uint8_t attrs = kNone) const;
 
  private:
+  // Where a dashed line is: the dots drawn or skipped so far and the last one (a vertex shared by
+  // two segments counts once).
+  struct DashState {
+    int count = 0;
+    int last_x = INT32_MIN, last_y = INT32_MIN;
+  };
+  // Line's body, the dash state carried from one segment to the next.
+  void Segment(double x0, double y0, double x1, double y1, Color color, int layer, int dash,
+               DashState& state);
   struct DotCell {
     std::uint8_t bits = 0;
     Color color = Color::kDefault;

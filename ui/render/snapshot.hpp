@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/design/constraints.hpp"
 #include "core/hq/chart.hpp"
 
 namespace rotorhq::ui {
@@ -44,6 +45,10 @@ struct ChartView {
   hq::ChartPoint foot;                ///< foot of the perpendicular on the Level 1 boundary (SI)
   double g = 0;                       ///< signed distance of Eq. (3): g <= 0 inside Level 1
   std::vector<hq::ChartPoint> trail;  ///< past iterations' points, oldest first (SI)
+  /// The design margin in force (fraction, 0..0.5); when > 0 `shifted_level1` is the Level 1
+  /// boundary it moves into the Level 1 region (hq::ShiftedLevel1Boundary), SI.
+  double design_margin = 0;
+  std::vector<hq::ChartPoint> shifted_level1;
   std::string note;                   ///< why there is no point, or a remark on it (one sentence)
 };
 
@@ -58,9 +63,15 @@ struct ConstraintRow {
   std::string
       value_text;  ///< the physical value behind g: "2.93 1/s", "12.3 rad/s, 0.023 s", "-0.23 1/s"
   ConstraintState state = ConstraintState::kUnknown;
-  /// A hard constraint of the optimization; false: a criterion reported (checked) only, which the
-  /// optimizer does not constrain and the feasibility does not count.
-  bool enforced = true;
+  /// The class in force (the problem's settings): hard, soft and objective ones are optimized;
+  /// check-only ones are reported only (the feasibility does not count them).
+  ConstraintClass cls = ConstraintClass::kHard;
+  bool on = true;  ///< false: switched off (not evaluated, no value)
+  /// With a design margin > 0: the margin (-g) to the real Level 1 boundary and to the one the
+  /// margin moved, long and short ("L1 +23 % / shifted +13 %", "+23 / +13 %"; eigenvalue
+  /// constraints in 1/s); empty when the margin is 0 or the value unknown.
+  std::string margins;
+  std::string margins_short;
   std::optional<int> level;  ///< ADS-33 level of chart constraints
   std::string gradient;      ///< how its gradient is computed, e.g. "tf3", "fd"
   std::string detail;  ///< physical values: "(19.7 deg, 2.93 1/s)", the mode's eigenvalue, ...
@@ -76,7 +87,12 @@ struct SummaryView {
   double control_effort = 0;  ///< J, deg^2 s
   double violation = 0;       ///< sum of max(g, 0)
   bool feasible = false;
-  std::string phase;  ///< "feasibility" (minimising violations) or "effort"
+  /// The optimizer phase of the design shown: "feasibility" (hard constraints violated), "soft"
+  /// (soft ones unmet) or "objective" (ObjectivePhaseOf; "objective" also when the optimizer run
+  /// that made it gave up on the soft constraints, then `soft_unmet` names them).
+  std::string phase;
+  std::string soft_unmet;     ///< the soft constraints not met, ", "-separated ("" if none)
+  double design_margin = 0;   ///< the design margin in force (fraction, 0..0.5)
   double evaluation_seconds = 0;
   std::string failure;  ///< one sentence when the evaluation failed (trim, integrator)
 };
@@ -199,6 +215,7 @@ struct Snapshot {
   /// The page of the constraint list (PgUp PgDn) where its rows do not all fit: 0 the rows nearest
   /// to violation, 1 on the whole list in order (the renderer clamps it to the last page).
   int constraint_page = 0;
+  int selected_constraint = 0;  ///< the constraint row the class / on-off keys act on
   SummaryView summary;
   OptimizerView optimizer;
   TimeHistoryView time_history;

@@ -27,6 +27,7 @@ Theme MakeColorTheme() {
   t.region_bg[2] = Color::kTintYellow;
   t.region_bg[3] = Color::kTintRed;
   t.boundary1 = Color::kBrightGreen;
+  t.boundary1_shifted = Color::kGreen;
   t.boundary2 = Color::kYellow;
   t.trail = Color::kCyan;
   t.perpendicular = Color::kBrightMagenta;
@@ -78,6 +79,7 @@ Theme MakeMonoTheme() {
   t.level[3] = rb;
   for (auto& c : t.region_bg) c = Color::kDefault;
   t.boundary1 = t.boundary2 = t.trail = t.perpendicular = t.axis_color = Color::kDefault;
+  t.boundary1_shifted = Color::kDefault;
   t.point = b;
   t.foot = b;
   t.tick = n;

@@ -15,6 +15,7 @@ struct Theme {
   Style level[4];      ///< text style of "Level n" (index 0 = unknown)
   Color region_bg[4];  ///< chart region backgrounds by level (kDefault when not shaded)
   Color boundary1, boundary2, trail, perpendicular, axis_color;
+  Color boundary1_shifted;  ///< the Level 1 boundary moved by the design margin (dashed)
   Style point, foot, tick, axis_name, provisional, history, out_of_date, modified;
   Style info, warning, error, busy, key, prompt, overlay_box;
   Color series_primary[3];
