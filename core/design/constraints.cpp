@@ -35,17 +35,11 @@ void ConstraintSettings::Validate() const {
 }
 
 std::string_view ToString(ConstraintClass c) {
-  switch (c) {
-    case ConstraintClass::kHard:
-      return "hard";
-    case ConstraintClass::kSoft:
-      return "soft";
-    case ConstraintClass::kObjective:
-      return "objective";
-    case ConstraintClass::kCheckOnly:
-      return "check-only";
-  }
-  return "?";
+  // In the enumeration's order.
+  static constexpr std::array<std::string_view, 4> kNames = {"hard", "soft", "objective",
+                                                             "check-only"};
+  const auto i = static_cast<std::size_t>(c);
+  return i < kNames.size() ? kNames[i] : "?";
 }
 
 std::optional<ConstraintClass> ParseConstraintClass(std::string_view text) {
@@ -407,19 +401,35 @@ std::vector<ConstraintValue> StabilityConstraints(const ModeSet& modes,
   return out;
 }
 
-ConstraintValue HeaveConstraint(const hq::HeaveFit& fit, const std::optional<hq::HeaveSpec>& spec) {
+namespace {
+
+// A criterion with limits (heave, coupling) of kind `kind` whose g is `normalized` (CONDUIT's
+// normalization: the design margin's unit is 1), or, with `why` set, one that cannot be evaluated.
+ConstraintValue LimitsCriterion(ConstraintKind kind, double normalized, std::string why = {}) {
   ConstraintValue c;
-  c.kind = ConstraintKind::kHeave;
-  if (!spec) {
+  c.kind = kind;
+  if (!why.empty()) {
     c.known = false;
-    c.detail = "unknown: the specification has no height-response limits";
+    c.detail = "unknown: " + why;
     return c;
   }
+  c.value = normalized;
+  c.normalized = normalized;
+  c.margin_unit = 1.0;
+  return c;
+}
+
+}  // namespace
+
+ConstraintValue HeaveConstraint(const hq::HeaveFit& fit, const std::optional<hq::HeaveSpec>& spec) {
+  if (!spec) {
+    return LimitsCriterion(ConstraintKind::kHeave, 0.0,
+                           "the specification has no height-response limits");
+  }
   if (!fit.ok()) {
-    c.known = false;
-    c.detail = fmt::format("unknown: the height-rate fit is not valid ({}): {}",
-                           hq::ToString(fit.status), fit.message);
-    return c;
+    return LimitsCriterion(ConstraintKind::kHeave, 0.0,
+                           fmt::format("the height-rate fit is not valid ({}): {}",
+                                       hq::ToString(fit.status), fit.message));
   }
   // Normalized as CONDUIT does: each limit's Level 1 value at 0 and its Level 2 value at 1 (a
   // limit without a Level 2 value, T_hdot1's, takes its Level 1 value as the unit).
@@ -427,10 +437,10 @@ ConstraintValue HeaveConstraint(const hq::HeaveFit& fit, const std::optional<hq:
   auto normalized = [](double v, double l1, double l2) {
     return (v - l1) / (std::isfinite(l2) ? l2 - l1 : l1);
   };
-  c.value = std::max(normalized(fit.t_hdot1_s, l.level1_t_hdot1_max_s, l.level2_t_hdot1_max_s),
-                     normalized(fit.tau_heq_s, l.level1_tau_heq_max_s, l.level2_tau_heq_max_s));
-  c.normalized = c.value;
-  c.margin_unit = 1.0;
+  ConstraintValue c = LimitsCriterion(
+      ConstraintKind::kHeave,
+      std::max(normalized(fit.t_hdot1_s, l.level1_t_hdot1_max_s, l.level2_t_hdot1_max_s),
+               normalized(fit.tau_heq_s, l.level1_tau_heq_max_s, l.level2_tau_heq_max_s)));
   c.level = hq::HeaveLevel(fit, spec->limits);
   c.detail = fmt::format(
       "T_hdot1 {:.3f} s (Level 1 max {:g}), tau_heq {:.3f} s (max {:g}), r^2 {:.4f}, Level {}, "
@@ -444,26 +454,19 @@ ConstraintValue HeaveConstraint(const hq::HeaveFit& fit, const std::optional<hq:
 ConstraintValue CouplingConstraint(const hq::CouplingResult& result,
                                    const std::optional<hq::CouplingSpec>& spec,
                                    std::string_view off_axis, std::string_view on_axis) {
-  ConstraintValue c;
-  c.kind = ConstraintKind::kCoupling;
   if (!spec) {
-    c.known = false;
-    c.detail = "unknown: the specification has no coupling limits";
-    return c;
+    return LimitsCriterion(ConstraintKind::kCoupling, 0.0,
+                           "the specification has no coupling limits");
   }
-  if (!result.ok()) {
-    c.known = false;
-    c.detail = "unknown: " + result.message;
-    return c;
-  }
+  if (!result.ok()) return LimitsCriterion(ConstraintKind::kCoupling, 0.0, result.message);
   // Normalized: the Level 1 limit at 0, the Level 2 limit at 1 (without one, the Level 1 limit is
   // the unit: g = |ratio| / limit - 1, hq::CouplingG).
   const hq::CouplingLimits& l = spec->limits;
-  c.value = l.level2_max_ratio ? (std::abs(*result.ratio) - l.level1_max_ratio) /
-                                     (*l.level2_max_ratio - l.level1_max_ratio)
-                               : hq::CouplingG(result, l);
-  c.normalized = c.value;
-  c.margin_unit = 1.0;
+  ConstraintValue c = LimitsCriterion(
+      ConstraintKind::kCoupling, l.level2_max_ratio
+                                     ? (std::abs(*result.ratio) - l.level1_max_ratio) /
+                                           (*l.level2_max_ratio - l.level1_max_ratio)
+                                     : hq::CouplingG(result, l));
   c.level = hq::CouplingLevel(result, spec->limits);
   c.detail = fmt::format(
       "{} {:+.2f} deg at {:.2f} s over {} {:+.2f} deg at {:.2f} s: ratio {:+.3f} (Level 1 within "

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -261,15 +262,9 @@ ObjectivePhase ObjectivePhaseOf(const Evaluation& ev) {
 }
 
 std::string_view ToString(ObjectivePhase phase) {
-  switch (phase) {
-    case ObjectivePhase::kFeasibility:
-      return "feasibility";
-    case ObjectivePhase::kSoft:
-      return "soft";
-    case ObjectivePhase::kObjective:
-      return "objective";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 3> kNames = {"feasibility", "soft", "objective"};
+  const auto i = static_cast<std::size_t>(phase);
+  return i < kNames.size() ? kNames[i] : "?";
 }
 
 void SumConstraints(Evaluation& ev, const ConstraintSettings& settings) {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -112,15 +113,9 @@ LevelWidth FindLevelWidth(const Chart& chart, ScaledPoint origin, ScaledPoint di
 }  // namespace
 
 std::string_view ToString(WidthMethod method) {
-  switch (method) {
-    case WidthMethod::kAlongNormal:
-      return "along-normal";
-    case WidthMethod::kNearest:
-      return "nearest";
-    case WidthMethod::kUnit:
-      return "unit";
-  }
-  return "unknown";
+  static constexpr std::array<std::string_view, 3> kNames = {"along-normal", "nearest", "unit"};
+  const auto i = static_cast<std::size_t>(method);
+  return i < kNames.size() ? kNames[i] : "unknown";
 }
 
 NormalizedDistance Normalize(const Chart& chart, ChartPoint point,

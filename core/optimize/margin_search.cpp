@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <chrono>
 #include <stdexcept>
 #include <utility>
@@ -9,30 +10,24 @@
 namespace rotorhq {
 
 void MarginSearchOptions::Validate() const {
-  if (!(tolerance > 0.0 && tolerance <= kMaxDesignMargin)) {
-    throw std::invalid_argument(
-        fmt::format("margin search tolerance must be within (0, {:g}].", kMaxDesignMargin));
-  }
-  if (!(max_margin > 0.0 && max_margin <= kMaxDesignMargin)) {
-    throw std::invalid_argument(
-        fmt::format("margin search upper end must be within (0, {:g}].", kMaxDesignMargin));
+  // Both fractions of the Level 1-2 width lie in (0, kMaxDesignMargin].
+  using Bound = std::pair<double, const char*>;
+  for (const auto& [value, what] :
+       std::initializer_list<Bound>{{tolerance, "tolerance"}, {max_margin, "upper end"}}) {
+    if (!(value > 0.0 && value <= kMaxDesignMargin)) {
+      throw std::invalid_argument(
+          fmt::format("margin search {} must be within (0, {:g}].", what, kMaxDesignMargin));
+    }
   }
   if (max_optimizations < 2)
     throw std::invalid_argument("margin search needs at least 2 optimizations.");
 }
 
 std::string_view ToString(MarginSearchStatus s) {
-  switch (s) {
-    case MarginSearchStatus::kOk:
-      return "ok";
-    case MarginSearchStatus::kInfeasibleAtZero:
-      return "infeasible at zero margin";
-    case MarginSearchStatus::kCancelled:
-      return "cancelled";
-    case MarginSearchStatus::kFailed:
-      return "failed";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 4> kNames = {
+      "ok", "infeasible at zero margin", "cancelled", "failed"};
+  const auto i = static_cast<std::size_t>(s);
+  return i < kNames.size() ? kNames[i] : "?";
 }
 
 namespace {
