@@ -239,7 +239,7 @@ void PrintEvaluation(const Case& c, const Problem& p, const Evaluation& ev) {
           ? ": g is to the Level 1 boundary the margin moved, \"to L1\" to the real one"
           : "");
   for (const auto& k : ev.constraints) {
-    const std::string tag = fmt::format("{:<9}", k.on ? ToString(k.cls) : "off");
+    const std::string tag = fmt::format("{:<10}", k.on ? ToString(k.cls) : "off");
     if (!k.known) {
       fmt::print("  ? {:<28} {} g =   unknown           {}\n", k.name, tag, k.detail);
       continue;

@@ -323,7 +323,7 @@ ConstraintValue ChartConstraint(const ChartEvaluation& e, const hq::Chart& chart
                          e.point.y * ys, chart.y.display_unit, e.level.level,
                          chart.provisional() ? ", provisional chart" : "");
   if (!e.note.empty()) c.detail += "; " + e.note;
-  if (!n.note.empty()) c.detail += "; " + n.note;
+  c.margin_note = n.note;
   return c;
 }
 

@@ -117,6 +117,10 @@ struct ConstraintValue {
   /// charts the local Level 1-2 width (scaled chart units), heave, coupling and attitude hold 1
   /// (their g is normalized), eigenvalue constraints their required stability margin (1/s).
   double margin_unit = 0;
+  /// How margin_unit was found when not as defined (a chart's Level 1-2 width by the nearest
+  /// distance, or 1 where the boundaries touch); EvaluateConstraint appends it to `detail` when the
+  /// problem has a design margin.
+  std::string margin_note;
   std::optional<int> level;  ///< ADS-33 level (chart, heave and coupling criteria)
   std::string chart_id;      ///< for chart constraints
   std::string detail;        ///< e.g. the mode's eigenvalue, or why a metric is undefined

@@ -324,6 +324,7 @@ ConstraintValue EvaluateConstraint(const ConstraintDefinition& d, const Problem&
   // The design margin moves the Level 1 boundary: `value` is g to the moved boundary.
   c.boundary_value = c.value;
   c.value += cs.design_margin * c.margin_unit;
+  if (cs.design_margin > 0.0 && !c.margin_note.empty()) c.detail += "; " + c.margin_note;
   c.feasible = c.known && c.value <= 0.0;
   c.cls = ClassOf(d, cs);
   c.enforced = c.on && c.cls == ConstraintClass::kHard;
