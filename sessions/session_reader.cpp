@@ -383,8 +383,7 @@ void ReadValue(const Reader& r, const Pointer& p, std::vector<IterationRecord>& 
 void ReadValue(const Reader& r, const Pointer& p, ConstraintClasses& classes, const Limits&) {
   const Json& object = r.At(p);
   if (!object.is_object()) {
-    r.Fail(p, fmt::format("must be an object of constraint classes, not {}",
-                          JsonTypeName(object)));
+    r.Fail(p, fmt::format("must be an object of constraint classes, not {}", JsonTypeName(object)));
   }
   classes.clear();
   const auto& known = StandardConstraintNames();

@@ -84,8 +84,7 @@ Json EvaluationToJson(const Problem& p, const Evaluation& ev) {
     cj["normalized"] = c.known && c.normalized ? Json(*c.normalized) : Json(nullptr);
     if (c.known && c.normalized) {
       cj["margin_to_boundary_percent"] = -100.0 * *c.normalized;
-      cj["margin_to_shifted_boundary_percent"] =
-          -100.0 * (*c.normalized + ev_margin);
+      cj["margin_to_shifted_boundary_percent"] = -100.0 * (*c.normalized + ev_margin);
     }
     if (!c.known) cj["reason"] = c.detail;
     cj["level"] = c.level ? Json(*c.level) : Json(nullptr);
@@ -193,7 +192,7 @@ Json EvaluationToJson(const Problem& p, const Evaluation& ev) {
   j["objective_terms_deg2_s"] = ev.objective_terms;
   j["phase"] = std::string(ToString(ObjectivePhaseOf(ev)));
   j["objective"] = ev.objective();
-  j["objective_kind"] = !ev.feasible    ? "sum of hard constraint violations"
+  j["objective_kind"] = !ev.feasible     ? "sum of hard constraint violations"
                         : !ev.soft_met() ? "sum of soft constraint violations"
                         : ev.objective_terms != 0.0
                             ? "control effort + weighted objective constraints (deg^2 s)"
@@ -233,7 +232,8 @@ void PrintEvaluation(const Case& c, const Problem& p, const Evaluation& ev) {
       "\nConstraints (g <= 0 is feasible; chart distances in the chart's scaled axes, stability in "
       "1/s)\n");
   fmt::print(
-      "  (class: hard, soft, objective, or check-only: shown, not optimized; design margin {:g} %{})\n",
+      "  (class: hard, soft, objective, or check-only: shown, not optimized; design margin {:g} "
+      "%{})\n",
       100 * p.settings.constraints.design_margin,
       p.settings.constraints.design_margin > 0
           ? ": g is to the Level 1 boundary the margin moved, \"to L1\" to the real one"
@@ -286,12 +286,12 @@ void PrintEvaluation(const Case& c, const Problem& p, const Evaluation& ev) {
       ev.roll.quickness.rate_pk_rad_s * kRadToDeg, ev.pitch.quickness.delta_pk_rad * kRadToDeg,
       ev.pitch.quickness.delta_min_rad * kRadToDeg, ev.pitch.quickness.rate_pk_rad_s * kRadToDeg);
   if (!ev.yaw.simulation.time_s.empty()) {
-    fmt::print("Yaw quickness (pedal pulse {:.0f} deg/s for {:.2f} s): {:.2f} deg peak, {:.2f} deg "
-               "at the first valley, {:.1f} deg/s peak rate\n",
-               p.settings.maneuvers.yaw_rate_command_rad_s * kRadToDeg,
-               p.settings.maneuvers.yaw_pulse_s, ev.yaw.quickness.delta_pk_rad * kRadToDeg,
-               ev.yaw.quickness.delta_min_rad * kRadToDeg,
-               ev.yaw.quickness.rate_pk_rad_s * kRadToDeg);
+    fmt::print(
+        "Yaw quickness (pedal pulse {:.0f} deg/s for {:.2f} s): {:.2f} deg peak, {:.2f} deg "
+        "at the first valley, {:.1f} deg/s peak rate\n",
+        p.settings.maneuvers.yaw_rate_command_rad_s * kRadToDeg, p.settings.maneuvers.yaw_pulse_s,
+        ev.yaw.quickness.delta_pk_rad * kRadToDeg, ev.yaw.quickness.delta_min_rad * kRadToDeg,
+        ev.yaw.quickness.rate_pk_rad_s * kRadToDeg);
   }
   if (!ev.heave_simulation.time_s.empty()) {
     fmt::print("Height response (collective step {:.2f} deg, fit over 0-5 s): {}\n",

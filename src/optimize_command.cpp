@@ -70,7 +70,7 @@ struct OptimizeOptions {
   bool json = false;
   bool quiet = false;
   bool no_save = false;
-  bool max_margin = false;                          ///< the design-margin search instead
+  bool max_margin = false;                         ///< the design-margin search instead
   std::optional<double> margin_tolerance_percent;  ///< its bracket tolerance
   std::string session;
 };
@@ -219,19 +219,19 @@ int RunMaxMargin(const OptimizeOptions& o, const ProblemOptions& po) {
         "Design-margin search for {}: complete optimizations ({} subproblems, {} quickness "
         "gradients) at margins from 0 to {:g} %, bisected to {:g} %, each warm-started from the "
         "last optimum met\n",
-        c.label, ToString(s.algorithm), ToString(s.roll_quickness_gradient),
-        100 * mo.max_margin, 100 * mo.tolerance);
+        c.label, ToString(s.algorithm), ToString(s.roll_quickness_gradient), 100 * mo.max_margin,
+        100 * mo.tolerance);
     std::fflush(stdout);
   }
   const MarginSearchResult r = FindMaxDesignMargin(
       p, c.design(), s, c.session.bounds, mo,
       [&](const MarginTrial& t, int i) {
         if (o.json || o.quiet) return;
-        fmt::print("  optimization {:>2}: margin {:5.1f} %  {}  {:>3} iterations  J {:8.4f} deg^2 s  "
-                   "{:6.1f} s  ({}: {})\n",
-                   i + 1, 100 * t.margin, t.met ? "met    " : "NOT MET", t.summary.iterations,
-                   t.control_effort, t.summary.wall_time_s, ToString(t.summary.status),
-                   t.summary.message);
+        fmt::print(
+            "  optimization {:>2}: margin {:5.1f} %  {}  {:>3} iterations  J {:8.4f} deg^2 s  "
+            "{:6.1f} s  ({}: {})\n",
+            i + 1, 100 * t.margin, t.met ? "met    " : "NOT MET", t.summary.iterations,
+            t.control_effort, t.summary.wall_time_s, ToString(t.summary.status), t.summary.message);
         std::fflush(stdout);
       },
       &cancel);
@@ -249,8 +249,9 @@ int RunMaxMargin(const OptimizeOptions& o, const ProblemOptions& po) {
     session.problem.constraints.design_margin = r.max_margin;
     IterationRecord rec = RecordOfEvaluation(
         ev, "evaluation", true, s,
-        fmt::format("design-margin search: largest margin met {:.1f} % ({} optimizations, {:.0f} s)",
-                    100 * r.max_margin, r.trials.size(), r.wall_time_s));
+        fmt::format(
+            "design-margin search: largest margin met {:.1f} % ({} optimizations, {:.0f} s)",
+            100 * r.max_margin, r.trials.size(), r.wall_time_s));
     int k = 0;
     for (const auto& h : session.history) k = std::max(k, h.k);
     rec.k = k;
@@ -333,9 +334,10 @@ int RunOptimize(const OptimizeOptions& o, const ProblemOptions& po) {
     fmt::print("  start: phase {}, objective {:.4f}{}\n", ToString(opt.summary().phase),
                opt.current().objective(),
                opt.current().feasible ? " (feasible)" : " (sum of hard violations, infeasible)");
-    fmt::print("  (phases: feasibility = the hard constraints' violations, soft = the soft ones', "
-               "objective = the control effort{})\n",
-               opt.current().objective_terms != 0.0 ? " + weighted objective-class g" : "");
+    fmt::print(
+        "  (phases: feasibility = the hard constraints' violations, soft = the soft ones', "
+        "objective = the control effort{})\n",
+        opt.current().objective_terms != 0.0 ? " + weighted objective-class g" : "");
     std::fflush(stdout);
   }
   // The signal handlers only set a flag (async-signal-safe); this watcher turns it into a
@@ -356,8 +358,8 @@ int RunOptimize(const OptimizeOptions& o, const ProblemOptions& po) {
     if (!o.json && !o.quiet) {
       if (tty) fmt::print(stderr, "\r\033[K");
       const double max_g = rec->max_violation;
-      fmt::print("  iteration {:>3}: {:<11} {:10.4f}  hard max(g,0) {:.4f}  {}  {:5.1f} s{}\n", rec->k,
-                 rec->phase, rec->objective, max_g,
+      fmt::print("  iteration {:>3}: {:<11} {:10.4f}  hard max(g,0) {:.4f}  {}  {:5.1f} s{}\n",
+                 rec->k, rec->phase, rec->objective, max_g,
                  rec->feasible ? "feasible  " : "INFEASIBLE", rec->wall_time_s,
                  rec->note.empty() ? "" : "  (" + rec->note + ")");
       for (const auto& f : rec->fallbacks) {
@@ -447,8 +449,9 @@ void RegisterOptimizeCommand(CLI::App& app, Runner& selected) {
                 "design-margin optimization: the largest design margin at which every hard "
                 "constraint can still be met (complete optimizations, bisected), and the design "
                 "at it");
-  cmd->add_option("--margin-tolerance", o->margin_tolerance_percent,
-                  "with --max-margin: stop bisecting when the bracket is below this, % (default 1)");
+  cmd->add_option(
+      "--margin-tolerance", o->margin_tolerance_percent,
+      "with --max-margin: stop bisecting when the bracket is below this, % (default 1)");
   cmd->add_flag("--quiet", o->quiet, "no progress output");
   AddProblemOptions(cmd, *po);
   cmd->callback([&selected, o, po] { selected = [o, po] { return RunOptimize(*o, *po); }; });

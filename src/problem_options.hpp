@@ -19,11 +19,11 @@ struct ProblemOptions {
   std::optional<double> roll_amplitude_deg;
   std::optional<double> pitch_amplitude_deg;
   std::optional<double> rotor_margin_per_s;
-  std::vector<std::string> constrain;   ///< criteria made hard constraints (--constrain)
-  std::vector<std::string> soft;        ///< soft constraints (--soft)
-  std::vector<std::string> objective;   ///< objective-class constraints (--objective)
-  std::vector<std::string> check_only;  ///< constraints only checked (--check-only)
-  std::vector<std::string> off;         ///< constraints switched off (--off)
+  std::vector<std::string> constrain;           ///< criteria made hard constraints (--constrain)
+  std::vector<std::string> soft;                ///< soft constraints (--soft)
+  std::vector<std::string> objective;           ///< objective-class constraints (--objective)
+  std::vector<std::string> check_only;          ///< constraints only checked (--check-only)
+  std::vector<std::string> off;                 ///< constraints switched off (--off)
   std::optional<double> design_margin_percent;  ///< --margin, % of the Level 1-2 width
   std::optional<double> objective_weight;       ///< --objective-weight, deg^2 s per unit of g
 };

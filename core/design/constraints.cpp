@@ -178,9 +178,9 @@ ConstraintRegistry DefaultConstraints() {
 namespace {
 
 // A definition of the criteria beyond the paper's: checked only unless a problem makes it hard.
-ConstraintDefinition Criterion(std::string_view id, ConstraintKind kind, int axis,
-                               unsigned manoeuvres,
-                               std::function<ConstraintValue(const Problem&, const Evaluation&)> f) {
+ConstraintDefinition Criterion(
+    std::string_view id, ConstraintKind kind, int axis, unsigned manoeuvres,
+    std::function<ConstraintValue(const Problem&, const Evaluation&)> f) {
   ConstraintDefinition d;
   d.id = std::string(id);
   d.kind = kind;
@@ -203,10 +203,9 @@ std::vector<std::string_view> IdsOf(const ConstraintRegistry& registry) {
 ConstraintRegistry StandardConstraints() {
   using CS = ConstraintSettings;
   ConstraintRegistry r = DefaultConstraints();
-  ConstraintDefinition yq =
-      ChartDefinition(kYawQuickness, ConstraintKind::kQuickness, kPedal, &CS::yaw_quickness_chart,
-                      "yaw_quickness_chart", &Evaluation::yaw_quickness,
-                      ConstraintGradientPath::kFullEvaluation);
+  ConstraintDefinition yq = ChartDefinition(
+      kYawQuickness, ConstraintKind::kQuickness, kPedal, &CS::yaw_quickness_chart,
+      "yaw_quickness_chart", &Evaluation::yaw_quickness, ConstraintGradientPath::kFullEvaluation);
   yq.default_class = ConstraintClass::kCheckOnly;
   yq.manoeuvres = kYawPulse;
   r.Add(std::move(yq));
@@ -219,6 +218,10 @@ ConstraintRegistry StandardConstraints() {
   yb.default_class = ConstraintClass::kCheckOnly;
   yb.evaluate = [](const Problem& p, const Evaluation& ev) {
     const hq::Chart& chart = p.charts.Get(p.settings.constraints.yaw_bandwidth_chart);
+    // A whole evaluation has placed the point already; a gradient's perturbed linearization has
+    // not (its chart id is empty), and the bandwidth is computed from it here.
+    if (ev.yaw_bandwidth_chart.chart_id == chart.id)
+      return ChartConstraint(ev.yaw_bandwidth_chart, chart);
     return ChartConstraint(BandwidthChartPoint(chart, YawBandwidth(ev.linearization.closed_loop)),
                            chart);
   };
@@ -257,7 +260,9 @@ ConstraintClass ClassOf(const ConstraintDefinition& d, const ConstraintSettings&
   return it == s.classes.end() ? d.default_class : it->second;
 }
 
-bool IsOn(const ConstraintDefinition& d, const ConstraintSettings& s) { return !s.off.contains(d.id); }
+bool IsOn(const ConstraintDefinition& d, const ConstraintSettings& s) {
+  return !s.off.contains(d.id);
+}
 
 bool IsHard(const Problem& p, const ConstraintDefinition& d) {
   return IsOn(d, p.settings.constraints) &&
@@ -462,11 +467,11 @@ ConstraintValue CouplingConstraint(const hq::CouplingResult& result,
   // Normalized: the Level 1 limit at 0, the Level 2 limit at 1 (without one, the Level 1 limit is
   // the unit: g = |ratio| / limit - 1, hq::CouplingG).
   const hq::CouplingLimits& l = spec->limits;
-  ConstraintValue c = LimitsCriterion(
-      ConstraintKind::kCoupling, l.level2_max_ratio
-                                     ? (std::abs(*result.ratio) - l.level1_max_ratio) /
-                                           (*l.level2_max_ratio - l.level1_max_ratio)
-                                     : hq::CouplingG(result, l));
+  ConstraintValue c =
+      LimitsCriterion(ConstraintKind::kCoupling,
+                      l.level2_max_ratio ? (std::abs(*result.ratio) - l.level1_max_ratio) /
+                                               (*l.level2_max_ratio - l.level1_max_ratio)
+                                         : hq::CouplingG(result, l));
   c.level = hq::CouplingLevel(result, spec->limits);
   c.detail = fmt::format(
       "{} {:+.2f} deg at {:.2f} s over {} {:+.2f} deg at {:.2f} s: ratio {:+.3f} (Level 1 within "

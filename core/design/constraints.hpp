@@ -89,7 +89,7 @@ enum class ConstraintKind {
   kAttitudeHold,
   kHeave,     ///< the height response to collective (equivalent first-order fit)
   kCoupling,  ///< inter-axis coupling of an attitude manoeuvre
-  kCustom,  ///< any other g(design): a definition added to the registry outside the paper's set
+  kCustom,    ///< any other g(design): a definition added to the registry outside the paper's set
 };
 
 /// One constraint's value at one design.

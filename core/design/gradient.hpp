@@ -308,7 +308,7 @@ struct ProblemGradient {
   std::array<double, kNumDesignVariables> control_effort{};  ///< dJ/dX
   /// Of Evaluation::objective() (PhaseObjectiveGradient at the baseline's own phase).
   std::array<double, kNumDesignVariables> objective{};
-  std::vector<QuicknessGradient> quickness;                  ///< the two quickness gradients used
+  std::vector<QuicknessGradient> quickness;  ///< the two quickness gradients used
   /// Quickness constraints whose low-order gradient failed (its guard or its model) and whose full
   /// gradient was used instead, with the reason.
   std::vector<GradientFallback> fallbacks;

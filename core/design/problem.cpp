@@ -85,9 +85,8 @@ Problem MakeProblem(const Aircraft& aircraft, const ProblemSettings& settings, h
         fmt::format("problem.constraints.{}: {}.", mismatch->setting, mismatch->problem));
   }
   if (const auto unknown = FindUnknownClass(constraints, settings.constraints)) {
-    throw std::invalid_argument(
-        fmt::format("problem.constraints.classes: \"{}\" is not a constraint of the problem.",
-                    *unknown));
+    throw std::invalid_argument(fmt::format(
+        "problem.constraints.classes: \"{}\" is not a constraint of the problem.", *unknown));
   }
   if (const auto unknown = FindUnknownOff(constraints, settings.constraints)) {
     throw std::invalid_argument(fmt::format(
@@ -256,7 +255,7 @@ ChartEvaluation BandwidthChartPoint(const hq::Chart& chart, const hq::BandwidthR
 }
 
 ObjectivePhase ObjectivePhaseOf(const Evaluation& ev) {
-  return !ev.feasible   ? ObjectivePhase::kFeasibility
+  return !ev.feasible     ? ObjectivePhase::kFeasibility
          : !ev.soft_met() ? ObjectivePhase::kSoft
                           : ObjectivePhase::kObjective;
 }
@@ -490,8 +489,8 @@ Evaluation Evaluate(const Problem& problem, const Design& design, const Evaluate
   if (extra & kCollectiveStep) {
     SimulationOptions o = ManeuverSimulationOptions(s.maneuvers);
     o.duration_s = hq::HeaveFitOptions{}.fit_end_s;
-    if (!simulate_extra({StepInput{kCollective, s.maneuvers.collective_step_rad, 0.0, 0.0}}, o,
-                        0.5, 0.5, "collective step", ev.heave_simulation)) {
+    if (!simulate_extra({StepInput{kCollective, s.maneuvers.collective_step_rad, 0.0, 0.0}}, o, 0.5,
+                        0.5, "collective step", ev.heave_simulation)) {
       return finish();
     }
     try {

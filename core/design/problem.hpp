@@ -152,7 +152,7 @@ struct Evaluation {
   double violation = 0;       ///< sum of max(g_j, 0) over the known hard constraints
   int unknown_constraints =
       0;  ///< hard constraints that cannot be evaluated (each makes the design infeasible)
-  bool feasible = false;  ///< every hard constraint known and g <= 0
+  bool feasible = false;      ///< every hard constraint known and g <= 0
   double soft_violation = 0;  ///< sum of max(g_j, 0) over the known soft constraints
   int unknown_soft = 0;       ///< soft constraints that cannot be evaluated (each counts as unmet)
   /// ConstraintSettings::objective_weight times the sum of g over the known objective-class
@@ -167,9 +167,7 @@ struct Evaluation {
   /// violations when infeasible, else the soft violations when a soft constraint is unmet, else
   /// goal(). (The optimizer's phase can differ: it goes on to the objective when the soft
   /// constraints cannot be met.)
-  double objective() const {
-    return !feasible ? violation : !soft_met() ? soft_violation : goal();
-  }
+  double objective() const { return !feasible ? violation : !soft_met() ? soft_violation : goal(); }
   double seconds = 0;  ///< wall time of the evaluation
   bool ok() const { return status == EvaluationStatus::kOk; }
 };
@@ -180,8 +178,9 @@ inline constexpr double kEvaluationStages = 5;
 struct EvaluateOptions {
   /// Called between the evaluation's stages with (stages done, kEvaluationStages): trim,
   /// linearization and modes; the small-amplitude metrics; the roll manoeuvre; the pitch
-  /// manoeuvre; the pedal pulse and collective step (when needed). During a manoeuvre it is called at every output sample, `done` counting the part
-  /// of the manoeuvre simulated. Return false to cancel (status kCancelled).
+  /// manoeuvre; the pedal pulse and collective step (when needed). During a manoeuvre it is called
+  /// at every output sample, `done` counting the part of the manoeuvre simulated. Return false to
+  /// cancel (status kCancelled).
   Progress progress;
   /// The closed-loop modes of a neighbouring design: the rotor groups follow them (continuation,
   /// modes.hpp); nullptr: identified at this design alone.

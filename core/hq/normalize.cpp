@@ -124,10 +124,9 @@ NormalizedDistance Normalize(const Chart& chart, ChartPoint point,
   // scaled axes, whatever side of the boundary the point is on.
   const ScaledPoint dir{to_level1.dg_dx * chart.x.distance_scale,
                         to_level1.dg_dy * chart.y.distance_scale};
-  LevelWidth w = FindLevelWidth(chart, ToScaled(chart, to_level1.foot), dir,
-                                to_level1.element == FootElement::kCap, [&] {
-    return "the foot for the point at " + ShowPoint(chart, point);
-  });
+  LevelWidth w = FindLevelWidth(
+      chart, ToScaled(chart, to_level1.foot), dir, to_level1.element == FootElement::kCap,
+      [&] { return "the foot for the point at " + ShowPoint(chart, point); });
   NormalizedDistance r;
   r.level_width = w.width > 0.0 ? w.width : 1.0;
   r.normalized = to_level1.g / r.level_width;

@@ -24,8 +24,8 @@ void MarginSearchOptions::Validate() const {
 }
 
 std::string_view ToString(MarginSearchStatus s) {
-  static constexpr std::array<std::string_view, 4> kNames = {
-      "ok", "infeasible at zero margin", "cancelled", "failed"};
+  static constexpr std::array<std::string_view, 4> kNames = {"ok", "infeasible at zero margin",
+                                                             "cancelled", "failed"};
   const auto i = static_cast<std::size_t>(s);
   return i < kNames.size() ? kNames[i] : "?";
 }
@@ -132,9 +132,10 @@ MarginSearchResult FindMaxDesignMargin(const Problem& problem, const Design& sta
   }
   if (r.status == MarginSearchStatus::kFailed) return finish();
   const std::string bracket =
-      r.not_met ? fmt::format("; {:.1f} % was not met, so the largest margin lies in {:.1f}-{:.1f} %",
-                              100 * *r.not_met, 100 * met, 100 * *r.not_met)
-                : fmt::format(" (the upper end of the search)");
+      r.not_met
+          ? fmt::format("; {:.1f} % was not met, so the largest margin lies in {:.1f}-{:.1f} %",
+                        100 * *r.not_met, 100 * met, 100 * *r.not_met)
+          : fmt::format(" (the upper end of the search)");
   r.message = fmt::format(
       "{}largest design margin met: {:.1f} %{}, after {} optimizations; a margin counts as not met "
       "when its optimization, warm-started from the last optimum met, ends infeasible, so this is "

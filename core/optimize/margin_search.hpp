@@ -34,9 +34,9 @@
 namespace rotorhq {
 
 struct MarginSearchOptions {
-  double tolerance = 0.01;            ///< bracket width at which the bisection stops (1 %)
+  double tolerance = 0.01;               ///< bracket width at which the bisection stops (1 %)
   double max_margin = kMaxDesignMargin;  ///< upper end of the search, <= kMaxDesignMargin
-  int max_optimizations = 12;         ///< complete optimizations at most
+  int max_optimizations = 12;            ///< complete optimizations at most
   /// Throws std::invalid_argument for a tolerance outside (0, 0.5], a max_margin outside
   /// (0, kMaxDesignMargin] or max_optimizations < 2.
   void Validate() const;
@@ -69,9 +69,9 @@ struct MarginSearchResult {
   /// The smallest margin tried that was not met (the bracket's upper end), or std::nullopt when
   /// max_margin itself was met.
   std::optional<double> not_met;
-  Design design;                   ///< the design at max_margin (the start when none was met)
-  std::vector<MarginTrial> trials; ///< in the order run
-  std::string message;             ///< one or two sentences: the result, or why none
+  Design design;                    ///< the design at max_margin (the start when none was met)
+  std::vector<MarginTrial> trials;  ///< in the order run
+  std::string message;              ///< one or two sentences: the result, or why none
   double wall_time_s = 0;
 };
 

@@ -302,8 +302,10 @@ void Optimizer::Finish(OptimizerStatus status, std::string message) {
   summary_.final_objective = current_->ok() ? PhaseObjective(*current_, phase_) : std::nan("");
   summary_.phase = phase_;
   if (!summary_.soft_unmet.empty()) {
-    summary_.message += "; soft constraints not met (held no worse while the objective was "
-                        "minimized): " + summary_.soft_unmet;
+    summary_.message +=
+        "; soft constraints not met (held no worse while the objective was "
+        "minimized): " +
+        summary_.soft_unmet;
   }
   summary_.final_control_effort = current_->control_effort;
   summary_.final_feasible = current_->ok() && current_->feasible;
@@ -363,8 +365,8 @@ std::optional<Design> Optimizer::SolveSubproblem(double mu, bool relaxed, std::s
     const bool hard = c.cls == ConstraintClass::kHard;
     const bool soft = c.cls == ConstraintClass::kSoft;
     if (!hard && !(soft && phase_ != ObjectivePhase::kFeasibility)) continue;
-    const bool with_slack = phase_ == ObjectivePhase::kFeasibility ||
-                            (phase_ == ObjectivePhase::kSoft && soft);
+    const bool with_slack =
+        phase_ == ObjectivePhase::kFeasibility || (phase_ == ObjectivePhase::kSoft && soft);
     rows.push_back(j);
     // Keep a small margin from the boundary (it absorbs linearization and gradient errors; aiming
     // at g = 0 lands a linearization error short of it). In relaxed mode a nearly active
@@ -559,8 +561,8 @@ std::optional<IterationRecord> Optimizer::Step() {
       step = std::max(step, std::abs((*candidate)[i] - current_->design[i]) /
                                 scale_[static_cast<std::size_t>(i)]);
     if (step < settings_.tolerance) {
-      if (end_phase(fmt::format("the approximate subproblem's step is below {:g}",
-                                settings_.tolerance)))
+      if (end_phase(
+              fmt::format("the approximate subproblem's step is below {:g}", settings_.tolerance)))
         continue;
       return std::nullopt;
     }
@@ -671,9 +673,9 @@ std::optional<IterationRecord> Optimizer::Step() {
     summary_.final_feasible = current_->feasible;
     summary_.phase = phase_;
     summary_.wall_time_s = rec.wall_time_s;
-    const bool small_change = !phase_change &&
-                              std::abs(old_objective - summary_.final_objective) <
-                                  settings_.tolerance * std::max(1.0, std::abs(old_objective));
+    const bool small_change =
+        !phase_change && std::abs(old_objective - summary_.final_objective) <
+                             settings_.tolerance * std::max(1.0, std::abs(old_objective));
     if (!have_gradient) {
       Finish(KeepGoing() ? OptimizerStatus::kGradientFailed : OptimizerStatus::kCancelled,
              KeepGoing() ? "gradient at the new design failed: " + gradient_->message

@@ -88,7 +88,7 @@ struct OptimizerSummary {
   double final_objective = 0;
   double final_control_effort = 0;
   bool initial_feasible = false;
-  bool final_feasible = false;  ///< checked by rotorhq's own evaluation
+  bool final_feasible = false;                          ///< checked by rotorhq's own evaluation
   ObjectivePhase phase = ObjectivePhase::kFeasibility;  ///< the phase the run is (or ended) in
   ObjectivePhase initial_phase = ObjectivePhase::kFeasibility;  ///< the starting design's
   /// The soft constraints the soft phase could not meet (SoftUnmetText when it gave up), "" if

@@ -328,8 +328,7 @@ inline const std::vector<Mutator>& Mutators() {
       auto& classes = s.problem.constraints.classes;
       classes.clear();
       for (std::string_view id : StandardConstraintNames()) {
-        if (Coin(g) && Coin(g))
-          classes[std::string(id)] = kConstraintClasses[UniformInt(g, 0, 3)];
+        if (Coin(g) && Coin(g)) classes[std::string(id)] = kConstraintClasses[UniformInt(g, 0, 3)];
       }
     });
     add("constraints.off", [](Session& s, Rng& g) {
@@ -342,9 +341,8 @@ inline const std::vector<Mutator>& Mutators() {
     add("constraints.design_margin", [](Session& s, Rng& g) {
       s.problem.constraints.design_margin = Uniform(g, 0.0, kMaxDesignMargin);
     });
-    add("constraints.objective_weight", [](Session& s, Rng& g) {
-      s.problem.constraints.objective_weight = Uniform(g, 1e-3, 1e3);
-    });
+    add("constraints.objective_weight",
+        [](Session& s, Rng& g) { s.problem.constraints.objective_weight = Uniform(g, 1e-3, 1e3); });
     add("constraints.rotor_stability_margin_per_s", [](Session& s, Rng& g) {
       s.problem.constraints.rotor_stability_margin_per_s = Uniform(g, -10.0, 10.0);
     });

@@ -43,9 +43,9 @@ TEST(ConstraintClasses, MarginAndWeightAreValidated) {
   EXPECT_THROW(s.Validate(), std::invalid_argument);
   ProblemSettings ps;
   ps.constraints.off.insert("no such constraint");
-  EXPECT_THROW(MakeProblem(Aircraft{}, ps, sessions::LoadBuiltInSpec(), "spec",
-                           StandardConstraints()),
-               std::invalid_argument);
+  EXPECT_THROW(
+      MakeProblem(Aircraft{}, ps, sessions::LoadBuiltInSpec(), "spec", StandardConstraints()),
+      std::invalid_argument);
 }
 
 // Each class counts where it should: a violated soft constraint leaves the design feasible but the
@@ -107,8 +107,8 @@ TEST(DesignMargin, MovesEveryConstraintByItsUnitAndKeepsTheRealBoundary) {
   }
   // Charts: the unit is the width hq::Normalize finds from the same foot.
   const hq::Chart& pq = p.charts.Get(cs.pitch_quickness_chart);
-  const hq::NormalizedDistance n = hq::Normalize(pq, ev.pitch_quickness.point,
-                                                 ev.pitch_quickness.distance);
+  const hq::NormalizedDistance n =
+      hq::Normalize(pq, ev.pitch_quickness.point, ev.pitch_quickness.distance);
   const ConstraintValue& pqv = ConstraintValueOf(ev, kPitchQuickness);
   EXPECT_DOUBLE_EQ(pqv.margin_unit, n.level_width);
   ASSERT_TRUE(pqv.normalized);

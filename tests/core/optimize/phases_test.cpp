@@ -20,8 +20,7 @@ OptimizerSettings OnlyFree(std::initializer_list<int> free, int max_iterations) 
   s.max_iterations = max_iterations;
   s.effort_gradient = EffortGradient::kLinearized;
   for (int i = 0; i < kNumDesignVariables; ++i) {
-    s.frozen[static_cast<std::size_t>(i)] =
-        std::find(free.begin(), free.end(), i) == free.end();
+    s.frozen[static_cast<std::size_t>(i)] = std::find(free.begin(), free.end(), i) == free.end();
   }
   return s;
 }
@@ -166,9 +165,9 @@ TEST(DesignMarginSearch, FindsTheMarginOfTheConstraintTheFreeVariablesCannotMove
   MarginSearchOptions mo;
   mo.tolerance = 0.04;
   int calls = 0;
-  const MarginSearchResult r = FindMaxDesignMargin(
-      p, DefaultDesign(), OnlyFree({kYawPole}, 6), DesignBounds::Default(), mo,
-      [&](const MarginTrial&, int index) { EXPECT_EQ(index, calls++); });
+  const MarginSearchResult r =
+      FindMaxDesignMargin(p, DefaultDesign(), OnlyFree({kYawPole}, 6), DesignBounds::Default(), mo,
+                          [&](const MarginTrial&, int index) { EXPECT_EQ(index, calls++); });
   EXPECT_EQ(r.status, MarginSearchStatus::kOk) << r.message;
   EXPECT_EQ(calls, static_cast<int>(r.trials.size()));
   ASSERT_TRUE(r.not_met);
