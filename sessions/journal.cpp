@@ -234,6 +234,7 @@ AppliedState ApplyJournalState(Session& session, const JournalContents& journal)
     }
   }
   session.optimizer = last.state.optimizer;
+  if (last.state.problem) session.problem = *last.state.problem;
   // Merged key by key: a state line need not repeat what only the file holds (the chart trail).
   if (!session.view.is_object()) session.view = nlohmann::json::object();
   for (const auto& [key, value] : last.state.view.items()) session.view[key] = value;

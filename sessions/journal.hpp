@@ -9,11 +9,13 @@
 /// Two kinds of line:
 ///   {"seq": 12, "record": { ...a history record, as in the session's "history"... }}
 ///   {"kind": "state", "history_length": 12, "state": {"design": {...}, "optimizer": {...},
-///    "view": {...}}}
+///    "view": {...}, "problem": {...}}}
 /// A record line is written for every history record. A state line (session.hpp, SessionState;
-/// the same layouts as the session's "design", "optimizer" and "view") is written by the
-/// workbench after every change the user makes that is not a record: an edit, undo, a restore,
-/// a change of algorithm or gradient method, of the selection or the layout. `history_length` is
+/// the same layouts as the session's "design", "optimizer", "view" and "problem") is written by
+/// the workbench after every change the user makes that is not a record: an edit, undo, a
+/// restore, a change of algorithm or gradient method, of a constraint's class, of whether it is
+/// on, of the design margin, of the selection or the layout. State lines written before the
+/// problem was journaled lack "problem": the session's problem settings then stay as saved. `history_length` is
 /// the length of the history when the state was written. Readers before state lines ignore them
 /// with a warning (they lack "seq").
 /// `seq` is the record's index in the session's history. Replay appends, in file order, every
@@ -102,7 +104,8 @@ struct AppliedState {
 
 /// Applies the last state line of `journal` to `session` (after ReplayJournal): its design (if
 /// within the session's bounds; otherwise the design stays and `problem` says why), optimizer
-/// settings and view (merged key by key into the session's view). A state line followed by
+/// settings, problem settings (when the line has them) and view (merged key by key into the
+/// session's view). A state line followed by
 /// accepted, evaluated records is overtaken by them: only its settings and view are applied (the
 /// caller adopts the records' design).
 AppliedState ApplyJournalState(Session& session, const JournalContents& journal);

@@ -107,7 +107,7 @@ Session MakePreset(std::string_view name) {
 }
 
 SessionState StateOf(const Session& session) {
-  return {session.design, session.optimizer, session.view};
+  return {session.design, session.optimizer, session.view, session.problem};
 }
 
 }  // namespace rotorhq::sessions

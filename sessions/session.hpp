@@ -174,18 +174,23 @@ IterationRecord RecordFromJson(const JsonDocument& doc, const nlohmann::json::js
                                double a_r_before_version_4 = kYawPoleBeforeVersion4RadS);
 
 /// What a user changes between saves besides the history: the current design, the optimizer
-/// settings and the workbench's view (selection, steps, layout). The workbench journals it after
-/// every change ("state" lines of journal.hpp), so that reopening after a crash or a signal gives
-/// the state on screen, not only the history.
+/// settings, the workbench's view (selection, steps, layout) and the problem's settings
+/// (constraint classes, switched-off constraints, the design margin). The workbench journals it
+/// after every change ("state" lines of journal.hpp), so that reopening after a crash or a signal
+/// gives the state on screen, not only the history.
 struct SessionState {
   Design design;
   OptimizerSettings optimizer;
   nlohmann::json view = nlohmann::json::object();  ///< as Session::view (no trail needed)
+  /// As Session::problem; std::nullopt leaves the session's as it is (state lines written before
+  /// the problem was journaled, and states that do not carry it).
+  std::optional<ProblemSettings> problem;
 };
-/// The state part of `session`.
+/// The state part of `session` (with its problem settings).
 SessionState StateOf(const Session& session);
-/// {"design": {...}, "optimizer": {...}, "view": {...}}, with the layouts of the session's
-/// "design", "optimizer" and "view" (one description of each, shared with the session file);
+/// {"design": {...}, "optimizer": {...}, "view": {...}, "problem": {...}}, with the layouts of the
+/// session's "design", "optimizer", "view" and "problem" (one description of each, shared with the
+/// session file; "problem" only when the state has it);
 /// throws SessionError for a state that would not read back.
 nlohmann::ordered_json StateToJson(const SessionState& state);
 /// Reads a state written by StateToJson from `doc` at `pointer`; throws FileError. The design is

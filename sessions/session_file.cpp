@@ -67,10 +67,12 @@ LoadedSession LoadSession(const std::string& path, const LoadOptions& options) {
   out.state_recovered =
       state.applied && !(StateToJson(StateOf(out.session)) == StateToJson(StateOf(before_state)));
   if (!out.state_recovered) out.session = before_state;
-  out.unsaved_work_recovered =
-      out.state_recovered && (!(out.session.design == before_state.design) ||
-                              StateToJson({out.session.design, out.session.optimizer, {}}) !=
-                                  StateToJson({out.session.design, before_state.optimizer, {}}));
+  // The view alone is not unsaved work (a selection, a layout); the design and the optimizer and
+  // problem settings are.
+  const auto work = [](const Session& s) {
+    return StateToJson({s.design, s.optimizer, {}, s.problem});
+  };
+  out.unsaved_work_recovered = out.state_recovered && work(out.session) != work(before_state);
   std::string design_note;
   if (out.replayed_records > 0 && !state.decides_design) {
     design_note = AdoptLastRecoveredDesign(out.session, out.replayed_records);
@@ -86,8 +88,8 @@ LoadedSession LoadSession(const std::string& path, const LoadOptions& options) {
   }
   if (out.state_recovered) {
     out.notices.push_back(fmt::format(
-        "Recovered the unsaved state (design, optimizer settings, view) from line {} of the "
-        "journal '{}'{}; the next save stores it in the session file.",
+        "Recovered the unsaved state (design, optimizer and problem settings, view) from line {} "
+        "of the journal '{}'{}; the next save stores it in the session file.",
         state.line, journal_path,
         state.decides_design ? "" : " (the design of the records journaled after it stays)"));
   }

@@ -146,6 +146,8 @@ void ReadValue(const Reader& r, const Pointer& p, std::vector<ConstraintSample>&
 void ReadValue(const Reader& r, const Pointer& p, std::vector<GradientFallback>& f, const Limits&);
 void ReadValue(const Reader& r, const Pointer& p, std::vector<IterationRecord>& h, const Limits&);
 void ReadValue(const Reader& r, const Pointer& p, Json& view, const Limits&);
+void ReadValue(const Reader& r, const Pointer& p, std::optional<ProblemSettings>& problem,
+               const Limits&);
 void ReadValue(const Reader& r, const Pointer& p, ConstraintClasses& classes, const Limits&);
 void ReadValue(const Reader& r, const Pointer& p, std::set<std::string, std::less<>>& ids,
                const Limits&);
@@ -429,6 +431,14 @@ void ReadValue(const Reader& r, const Pointer& p, Json& view, const Limits&) {
            fmt::format("must be an object (the workbench's view state), not {}", JsonTypeName(v)));
   }
   view = v;
+}
+
+// A state's problem settings (present only in state lines that carry them).
+void ReadValue(const Reader& r, const Pointer& p, std::optional<ProblemSettings>& problem,
+               const Limits&) {
+  ProblemSettings settings;
+  ReadObject(r, p, settings);
+  problem = std::move(settings);
 }
 
 void Check(const Reader& r, const Pointer& p, const Aircraft& a) {

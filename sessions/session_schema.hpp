@@ -231,6 +231,8 @@ void Describe(A& a, S& s) {
   a.Field("design", s.design);
   a.Object("optimizer", s.optimizer);
   a.Field("view", s.view);
+  // Optional: state lines written before the workbench edited the problem lack it.
+  a.Optional("problem", s.problem);
 }
 
 /// The session below "format" and "version" (which the reader checks first and the writer writes

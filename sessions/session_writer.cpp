@@ -116,7 +116,11 @@ OrderedJson ToJson(const std::vector<S>& list) {
   return j;
 }
 
-// Optional values are written always, except a list that is empty.
+// A state's problem settings, in the layout of the session's "problem".
+OrderedJson ToJson(const std::optional<ProblemSettings>& problem) { return Write(*problem); }
+
+// Optional values are written always, except a list that is empty and a state's absent problem
+// (spec_file is written as null when absent: that null is its documented value).
 template <class T>
 bool Omitted(const T&) {
   return false;
@@ -127,6 +131,7 @@ bool Omitted(const std::vector<S>& list) {
 }
 bool Omitted(const ConstraintClasses& classes) { return classes.empty(); }
 bool Omitted(const std::set<std::string, std::less<>>& ids) { return ids.empty(); }
+bool Omitted(const std::optional<ProblemSettings>& problem) { return !problem.has_value(); }
 
 class WriteArchive {
  public:

@@ -132,6 +132,52 @@ TEST_F(JournalStateTest, SavingFoldsStateLinesOrKeepsTheLastOneCurrent) {
   EXPECT_EQ(back.session.optimizer.algorithm, Algorithm::kCobyla);
 }
 
+// The problem's settings (classes, switched-off constraints, the design margin) are part of the
+// state: a crash before saving loses none of them, and they alone count as unsaved work.
+TEST_F(JournalStateTest, TheProblemSettingsComeBackAfterACrash) {
+  SessionState st = StateOf(MakePreset("bo105-hover"));
+  ASSERT_TRUE(st.problem.has_value());
+  st.problem->constraints.classes["yaw bandwidth"] = ConstraintClass::kSoft;
+  st.problem->constraints.off.insert("heave response");
+  st.problem->constraints.design_margin = 0.1;
+  {
+    Journal j(path_);
+    j.AppendState(0, st);
+  }
+  const LoadedSession back = LoadSession(path_);
+  EXPECT_TRUE(back.state_recovered);
+  EXPECT_TRUE(back.unsaved_work_recovered);  // the design and optimizer are as saved
+  const ConstraintSettings& cs = back.session.problem.constraints;
+  ASSERT_EQ(cs.classes.count("yaw bandwidth"), 1u);
+  EXPECT_EQ(cs.classes.at("yaw bandwidth"), ConstraintClass::kSoft);
+  EXPECT_EQ(cs.off.count("heave response"), 1u);
+  EXPECT_DOUBLE_EQ(cs.design_margin, 0.1);
+}
+
+// A state line of an earlier release has no "problem": it is read, and the session's problem
+// settings stay as saved.
+TEST_F(JournalStateTest, AStateLineWithoutTheProblemKeepsTheSavedOne) {
+  Session saved = MakePreset("bo105-hover");
+  saved.problem.constraints.design_margin = 0.2;
+  saved.problem.constraints.off.insert("heave response");
+  SaveSession(saved, path_);
+  SessionState old = Edited();
+  old.problem.reset();
+  const auto state_json = StateToJson(old);
+  ASSERT_FALSE(state_json.contains("problem"));  // what the earlier writer wrote
+  testing::WriteFile(JournalPath(path_), nlohmann::ordered_json{{"kind", "state"},
+                                                                {"history_length", 0},
+                                                                {"state", state_json}}
+                                                .dump() +
+                                             "\n");
+  const LoadedSession back = LoadSession(path_);
+  EXPECT_TRUE(back.warnings.empty()) << back.warnings.front();
+  EXPECT_TRUE(back.state_recovered);
+  EXPECT_DOUBLE_EQ(back.session.design[kGainRoll], -0.2);
+  EXPECT_DOUBLE_EQ(back.session.problem.constraints.design_margin, 0.2);
+  EXPECT_EQ(back.session.problem.constraints.off.count("heave response"), 1u);
+}
+
 TEST(JournalStateParse, StateLinesAndRecordLinesAreToldApart) {
   SessionState st = StateOf(MakePreset("bo105-hover"));
   st.view = {{"selected", "a1"}};

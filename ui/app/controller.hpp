@@ -160,6 +160,9 @@ class Controller {
   void MarkSavedBaseline();
   /// What quitting now would lose, in words ("changes to k_p and a1, 3 history records").
   std::string UnsavedSummary() const;
+  /// The problem's edits since the file, in words ("the class of yaw bandwidth", "heave response
+  /// switched off", "the design margin 10 %").
+  std::vector<std::string> ProblemChanges() const;
   void HandleLogKey(const Key& key);
   void HistoryStep(int direction);
   void Remember(EvaluationResult r);
@@ -185,6 +188,7 @@ class Controller {
   std::string journaled_state_;  ///< StateText() as last journaled (or as opened / saved)
   // What the file holds (the baseline of UnsavedSummary).
   Design saved_design_;
+  ProblemSettings saved_problem_;
   std::string saved_settings_;
   std::size_t saved_history_ = 0;
   // Where the prepared optimizer run is: edits while paused restart it from the screen's design.

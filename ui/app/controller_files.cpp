@@ -5,6 +5,7 @@
 #include "sessions/session.hpp"
 #include "ui/app/controller.hpp"
 #include "ui/app/controller_support.hpp"
+#include "ui/render/format.hpp"
 
 namespace rotorhq::ui {
 
@@ -12,10 +13,11 @@ using namespace controller_support;
 
 void Controller::MarkSavedBaseline() {
   saved_design_ = wb_->design();
+  saved_problem_ = wb_->document().problem;
   saved_history_ = wb_->history().size();
   journaled_state_ = StateText();
   try {
-    saved_settings_ = sessions::StateToJson({wb_->design(), wb_->settings(), {}}).dump();
+    saved_settings_ = sessions::StateToJson({wb_->design(), wb_->settings(), {}, {}}).dump();
   } catch (const std::exception&) {
     saved_settings_.clear();
   }
@@ -23,7 +25,8 @@ void Controller::MarkSavedBaseline() {
 
 std::string Controller::StateText() const {
   try {
-    return sessions::StateToJson({wb_->design(), wb_->settings(), wb_->UiState(ViewJson(), false)})
+    return sessions::StateToJson({wb_->design(), wb_->settings(), wb_->UiState(ViewJson(), false),
+                                  wb_->document().problem})
         .dump();
   } catch (const std::exception&) {
     return "";
@@ -39,11 +42,12 @@ std::string Controller::UnsavedSummary() const {
   try {
     // The saved design with the current settings: differs from the saved text only in settings.
     if (!saved_settings_.empty() &&
-        sessions::StateToJson({saved_design_, wb_->settings(), {}}).dump() != saved_settings_) {
+        sessions::StateToJson({saved_design_, wb_->settings(), {}, {}}).dump() != saved_settings_) {
       parts.push_back("the optimizer settings");
     }
   } catch (const std::exception&) {
   }
+  for (std::string& p : ProblemChanges()) parts.push_back(std::move(p));
   const std::size_t n = wb_->history().size();
   if (n > saved_history_) {
     const std::size_t k = n - saved_history_;
@@ -51,6 +55,35 @@ std::string Controller::UnsavedSummary() const {
   }
   if (parts.empty()) return "changes that were undone";
   return JoinWords(parts);
+}
+
+std::vector<std::string> Controller::ProblemChanges() const {
+  std::vector<std::string> parts;
+  const ConstraintSettings& was = saved_problem_.constraints;
+  ProblemSettings now = wb_->document().problem;
+  for (const ConstraintDefinition& def : wb_->problem()->constraints) {
+    if (ClassOf(def, now.constraints) != ClassOf(def, was))
+      parts.push_back(fmt::format("the class of {}", def.id));
+    const bool on = IsOn(def, now.constraints);
+    if (on != IsOn(def, was))
+      parts.push_back(fmt::format("{} switched {}", def.id, on ? "on" : "off"));
+  }
+  if (now.constraints.design_margin != was.design_margin) {
+    parts.push_back(fmt::format("the design margin {} %",
+                                FormatShort(100 * now.constraints.design_margin, 3)));
+  }
+  // Anything else of the problem (not edited here today, but recovered from a journal).
+  now.constraints.classes = was.classes;
+  now.constraints.off = was.off;
+  now.constraints.design_margin = was.design_margin;
+  try {
+    if (sessions::StateToJson({saved_design_, wb_->settings(), {}, now}) !=
+        sessions::StateToJson({saved_design_, wb_->settings(), {}, saved_problem_})) {
+      parts.push_back("the problem settings");
+    }
+  } catch (const std::exception&) {
+  }
+  return parts;
 }
 
 void Controller::JournalNewRecords() {

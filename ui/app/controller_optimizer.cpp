@@ -85,7 +85,7 @@ void Controller::PrepareOptimizer(const std::string& why) {
   optimizer_design_ = wb_->design();
   optimizer_problem_ = wb_->problem();
   optimizer_settings_ =
-      sessions::StateToJson({wb_->design(), wb_->settings(), {}})["optimizer"].dump();
+      sessions::StateToJson({wb_->design(), wb_->settings(), {}, {}})["optimizer"].dump();
   run_start_k_ = CountsSoFar(wb_->history()).k;
   in_run_ = true;
   if (!why.empty()) Info(why);
@@ -128,7 +128,7 @@ void Controller::OptimizerCommand(char32_t key) {
     why = fmt::format("in a new run from the design on screen (the last run {})", ToString(s));
   } else {
     const std::string settings_now =
-        sessions::StateToJson({wb_->design(), wb_->settings(), {}})["optimizer"].dump();
+        sessions::StateToJson({wb_->design(), wb_->settings(), {}, {}})["optimizer"].dump();
     if (!(wb_->design() == optimizer_design_)) {
       why = "from the design on screen (it was changed while paused)";
     } else if (settings_now != optimizer_settings_) {
