@@ -1,7 +1,8 @@
 #pragma once
 // The controller under test: a Controller with a synchronous evaluator (test_support.hpp), the
-// session file store, a clock the test sets, and an optimizer driven by the test (FakeOptimizer)
-// or the "unavailable" one; keys are typed in and the worker's results settled by hand.
+// session file store, a clock the test sets, an optimizer driven by the test (FakeOptimizer) or
+// the "unavailable" one, and a design-margin search driven by the test (FakeMarginSearch); keys
+// are typed in and the worker's results settled by hand.
 
 #include <functional>
 #include <memory>
@@ -11,6 +12,7 @@
 
 #include "tests/ui/test_support.hpp"
 #include "ui/app/controller.hpp"
+#include "ui/app/margin_search_driver.hpp"
 #include "ui/app/response_overlay.hpp"
 
 namespace rotorhq::ui::testing {
@@ -66,6 +68,49 @@ class FakeOptimizer final : public OptimizerDriver {
   void SetWakeup(std::function<void()>) override {}
 };
 
+/// A design-margin search driven by the test: Start records its arguments and runs; the test adds
+/// trials and ends it with a result (as the driver's thread would).
+class FakeMarginSearch final : public MarginSearchDriver {
+ public:
+  struct Started {
+    std::shared_ptr<const Problem> problem;
+    Design start;
+    OptimizerSettings settings;
+  };
+  std::vector<Started> starts;
+  int cancels = 0;
+  bool is_running = false;
+  std::vector<MarginTrial> trials;
+  std::optional<MarginSearchResult> outcome;
+
+  void Start(std::shared_ptr<const Problem> problem, const Design& start,
+             const OptimizerSettings& settings, const DesignBounds&,
+             const MarginSearchOptions&) override {
+    starts.push_back({std::move(problem), start, settings});
+    is_running = true;
+    trials.clear();
+    outcome.reset();
+  }
+  void Cancel() override { ++cancels; }
+  bool running() const override { return is_running; }
+  std::vector<MarginTrial> progress() const override { return trials; }
+  std::optional<MarginSearchResult> result() const override { return outcome; }
+  void SetWakeup(std::function<void()>) override {}
+  /// A trial finished.
+  void Trial(double margin, bool met) {
+    MarginTrial t;
+    t.margin = margin;
+    t.met = met;
+    trials.push_back(t);
+  }
+  /// The search ended with `r` (its trials those added so far unless `r` has its own).
+  void Finish(MarginSearchResult r) {
+    if (r.trials.empty()) r.trials = trials;
+    outcome = std::move(r);
+    is_running = false;
+  }
+};
+
 /// How a Bench is made: BenchSetup().Screen({160, 48}).Overlay(MakeLowOrderOverlay) ...
 struct BenchSetup {
   Size screen{80, 24};
@@ -88,6 +133,7 @@ struct BenchSetup {
 struct Bench {
   SyncEvaluator evaluator;
   FakeOptimizer optimizer;
+  FakeMarginSearch margin_search;
   std::unique_ptr<OptimizerDriver> unavailable;
   std::unique_ptr<SessionStore> store = MakeSessionFileStore();
   std::unique_ptr<Controller> ctl;
@@ -100,7 +146,8 @@ struct Bench {
       unavailable = MakeUnavailableOptimizer(setup.unavailable);
       opt = unavailable.get();
     }
-    Services sv{&evaluator, opt, store.get(), setup.overlay ? setup.overlay() : nullptr};
+    Services sv{&evaluator, opt, store.get(), setup.overlay ? setup.overlay() : nullptr,
+                &margin_search};
     auto wb = std::make_unique<Workbench>(std::move(doc), BuiltInCharts(), std::move(path));
     ctl = std::make_unique<Controller>(std::move(wb), BuiltInCharts(), sv, setup.screen);
     ctl->SetClock([this] { return now; });

@@ -99,6 +99,7 @@ int RunWorkbench(const std::string& session_path, WorkbenchServices services) {
   if (!services.optimizer) services.optimizer = MakeCoreOptimizerDriver();
   if (!services.store) services.store = MakeSessionFileStore();
   if (!services.overlay) services.overlay = MakeLowOrderOverlay();
+  if (!services.margin_search) services.margin_search = MakeCoreMarginSearchDriver();
 
   // Everything that can fail for a user reason fails here, before the screen is taken: a file that
   // cannot be read, a new session in a folder where it could never be saved.
@@ -141,7 +142,9 @@ int RunWorkbench(const std::string& session_path, WorkbenchServices services) {
     Terminal term(TerminalOptionsFromEnvironment());
     EvalWorker worker(services.overlay, Wake);
     services.optimizer->SetWakeup(Wake);
-    Services sv{&worker, services.optimizer.get(), services.store.get(), services.overlay};
+    services.margin_search->SetWakeup(Wake);
+    Services sv{&worker, services.optimizer.get(), services.store.get(), services.overlay,
+                services.margin_search.get()};
     Controller ctl(std::move(wb), charts, sv, term.size());
     if (!lock_problem.empty()) {
       ctl.OpenReadOnly(lock_problem);
@@ -200,6 +203,8 @@ int RunWorkbench(const std::string& session_path, WorkbenchServices services) {
     }
     services.optimizer->SetWakeup({});
     if (services.optimizer->prepared()) services.optimizer->Stop();
+    services.margin_search->SetWakeup({});
+    services.margin_search->Cancel();  // joined with the services, after the terminal is restored
   }  // worker joined, terminal restored
   if (!farewell.empty()) {
     const std::string line = "rotorhq: terminated by a signal; " + farewell + "\n";

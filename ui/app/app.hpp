@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "ui/app/margin_search_driver.hpp"
 #include "ui/app/optimizer_driver.hpp"
 #include "ui/app/response_overlay.hpp"
 #include "ui/app/session_store.hpp"
@@ -15,9 +16,11 @@
 namespace rotorhq::ui {
 
 /// What the workbench runs with. Null members get the defaults: the optimizer placeholder, the
-/// rotorhq session files with their journal, the overlay of the chosen low-order model.
+/// rotorhq session files with their journal, the overlay of the chosen low-order model, core's
+/// design-margin search.
 struct WorkbenchServices {
   std::unique_ptr<OptimizerDriver> optimizer;
+  std::unique_ptr<MarginSearchDriver> margin_search;
   std::unique_ptr<SessionStore> store;
   std::shared_ptr<const ResponseOverlay> overlay;
 };

@@ -111,7 +111,8 @@ void Controller::ShowExternalOutput(const std::string& first_line) {
 }
 
 bool Controller::Busy() const {
-  return services_.evaluator->InFlight().has_value() || IsBusy(services_.optimizer->state());
+  return services_.evaluator->InFlight().has_value() || IsBusy(services_.optimizer->state()) ||
+         MarginSearchRunning();
 }
 
 bool Controller::TakeRedrawRequest() {
@@ -156,6 +157,7 @@ bool Controller::Poll() {
     Remember(std::move(r));
   }
   if (TakeOptimizerEvents()) changed = true;
+  if (TakeMarginSearch()) changed = true;
   // Evaluate what the screen shows, unless it is known or on its way.
   const Design want = ShownDesign();
   if (Cached(want)) last_shown_ = want;
@@ -215,6 +217,10 @@ Snapshot Controller::MakeSnapshot(const DisplayCaps& display, int tick) const {
     s.busy = true;
     s.activity = services_.evaluator->Activity();
     s.busy_seconds = services_.evaluator->BusySeconds();
+  } else if (MarginSearchRunning()) {
+    s.busy = true;
+    s.activity = MarginSearchActivity();
+    s.busy_seconds = std::max(0.0, Now() - search_since_);
   } else if (IsBusy(opt.state())) {
     s.busy = true;
     s.activity = o.in_run ? fmt::format("optimizer: iteration {} ({} of {} in this run)",
@@ -236,6 +242,10 @@ Snapshot Controller::MakeSnapshot(const DisplayCaps& display, int tick) const {
 bool Controller::EditAllowed() {
   if (IsBusy(services_.optimizer->state())) {
     Warn("the optimizer is running: pause it (r) or stop it (x) before editing.");
+    return false;
+  }
+  if (MarginSearchRunning()) {
+    Warn("the design-margin search is running: stop it (x) before editing.");
     return false;
   }
   return true;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "ui/app/eval_worker.hpp"
+#include "ui/app/margin_search_driver.hpp"
 #include "ui/app/optimizer_driver.hpp"
 #include "ui/app/session_store.hpp"
 #include "ui/model/snapshot_builder.hpp"
@@ -30,6 +31,8 @@ struct Services {
   OptimizerDriver* optimizer = nullptr;
   const SessionStore* store = nullptr;
   std::shared_ptr<const ResponseOverlay> overlay;  ///< for evaluations handed over by the optimizer
+  /// The design-margin search (F); null: not available here (F says so).
+  MarginSearchDriver* margin_search = nullptr;
 };
 
 class Controller {
@@ -59,7 +62,8 @@ class Controller {
   /// Something wrote to stdout/stderr while the UI ran (caught by the terminal layer): shown as a
   /// warning.
   void ShowExternalOutput(const std::string& first_line);
-  /// An evaluation or an optimizer iteration is in progress (the screen animates).
+  /// An evaluation, an optimizer iteration or a design-margin search is in progress (the screen
+  /// animates).
   bool Busy() const;
   /// The clock of the busy timer, monotonic seconds (tests); std::chrono::steady_clock by default.
   void SetClock(std::function<double()> clock) { clock_ = std::move(clock); }
@@ -153,6 +157,15 @@ class Controller {
   bool TakeOptimizerEvents();
   void OptimizerCommand(char32_t key);
   void PrepareOptimizer(const std::string& why);
+  /// F: starts the design-margin search on the current design and problem.
+  void StartMarginSearch();
+  /// A search of this document was started and its result not yet taken.
+  bool MarginSearchRunning() const;
+  /// Takes the search's progress and, once it ended, its result (Poll's part): adopts the design
+  /// and margin found as one edit, or says why nothing changed. True when the screen changed.
+  bool TakeMarginSearch();
+  /// "margin search (x stops): 3 optimizations, 25.0 % met, 37.5 % not met".
+  std::string MarginSearchActivity() const;
   /// The state journaled last (or that of the file as opened), as JSON text.
   std::string StateText() const;
   void JournalStateIfChanged();
@@ -197,6 +210,9 @@ class Controller {
   int run_start_k_ = 0;
   bool in_run_ = false;  ///< a run of this document was prepared and has not ended
   bool optimizer_was_busy_ = false;
+  bool search_pending_ = false;     ///< StartMarginSearch started one; its result is not taken yet
+  std::size_t search_trials_ = 0;   ///< the trials shown so far
+  double search_since_ = 0;         ///< when it started (Now())
   double busy_since_ = 0;                ///< when the optimizer's current iteration began (Now())
   std::function<double()> clock_;        ///< SetClock; null: std::chrono::steady_clock
   std::vector<EvaluationResult> cache_;  ///< most recently used last

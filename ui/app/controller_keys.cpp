@@ -122,6 +122,9 @@ void Controller::HandleKey(const Key& key) {
       if (!EditAllowed()) return;
       prompt_ = Prompt{PromptKind::kMargin, 0, "", "", ""};
       return;
+    case U'F':
+      StartMarginSearch();
+      return;
     case U'u':
       UndoRedo(false);
       return;
@@ -218,6 +221,10 @@ void Controller::HandleKey(const Key& key) {
       TakeOptimizerEvents();  // what the optimizer made counts as unsaved work
       if (IsBusy(services_.optimizer->state())) {
         Warn("the optimizer is running: stop it (x) or pause it (r) before opening another file.");
+        return;
+      }
+      if (MarginSearchRunning()) {
+        Warn("the design-margin search is running: stop it (x) before opening another file.");
         return;
       }
       discard_on_open_ = false;

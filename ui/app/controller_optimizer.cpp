@@ -92,6 +92,16 @@ void Controller::PrepareOptimizer(const std::string& why) {
 }
 
 void Controller::OptimizerCommand(char32_t key) {
+  if (MarginSearchRunning()) {
+    // Its optimizations are the optimizer's work now: x stops the search, n and r wait for it.
+    if (key == U'x') {
+      services_.margin_search->Cancel();
+      Info("design-margin search: stopping after the optimizer iteration in progress");
+    } else {
+      Warn("the design-margin search is running: x stops it (n and r wait until it ends).");
+    }
+    return;
+  }
   OptimizerDriver& opt = *services_.optimizer;
   if (!opt.available()) {
     Warn(fmt::format("optimizer not available yet: {}", opt.unavailable_reason()));

@@ -19,6 +19,7 @@ const std::vector<KeyHelp>& KeyHelpTable() {
       {"c C", "cycle hard/soft/obj/check"},
       {"e", "switch it on / off"},
       {"M", "design margin in %"},
+      {"F", "find the largest margin"},
       {"u  Ctrl-R", "undo / redo"},
       {"← →  Tab", "prev. / next chart (page)"},
       {"PgUp PgDn", "page the constraint list"},
