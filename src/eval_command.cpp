@@ -72,9 +72,11 @@ Json EvaluationToJson(const Problem& p, const Evaluation& ev) {
   j["constraints"] = Json::array();
   for (const auto& c : ev.constraints) {
     Json cj = {{"name", c.name},
-               {"status", c.known ? "known" : "unknown"},
+               {"status", !c.on     ? "off"
+                          : c.known ? "known"
+                                    : "unknown"},
                {"value", c.known ? Json(c.value) : Json(nullptr)},
-               {"feasible", c.feasible},
+               {"feasible", c.on ? Json(c.feasible) : Json(nullptr)},
                {"class", std::string(ToString(c.cls))},
                {"on", c.on},
                {"detail", c.detail}};
@@ -241,12 +243,14 @@ void PrintEvaluation(const Case& c, const Problem& p, const Evaluation& ev) {
   for (const auto& k : ev.constraints) {
     const std::string tag = fmt::format("{:<10}", k.on ? ToString(k.cls) : "off");
     if (!k.known) {
-      fmt::print("  ? {:<28} {} g =   unknown           {}\n", k.name, tag, k.detail);
+      fmt::print("  {} {:<28} {} g = {:>9}           {}\n", k.on ? "?" : "-", k.name, tag,
+                 k.on ? "unknown" : "off", k.detail);
       continue;
     }
     std::string margin;
     if (p.settings.constraints.design_margin > 0) {
-      margin = k.normalized ? fmt::format("(to L1 {:+.1f} % inside) ", -100 * *k.normalized)
+      margin = k.normalized ? fmt::format("(to L1 {:.1f} % {}) ", 100 * std::abs(*k.normalized),
+                                          *k.normalized <= 0 ? "inside" : "outside")
                             : fmt::format("(to L1 g {:+.4f}) ", k.boundary_value);
     }
     fmt::print("  {} {:<28} {} g = {:+9.4f}  {}{}  {}\n", k.feasible ? " " : "!", k.name, tag,
@@ -302,6 +306,12 @@ void PrintEvaluation(const Case& c, const Problem& p, const Evaluation& ev) {
   fmt::print("Response type: roll {} ({}); pitch {} ({}); yaw rate command with heading hold\n",
              ev.roll_hold.holds ? "ACAH" : "NOT ACAH", ev.roll_hold.summary,
              ev.pitch_hold.holds ? "ACAH" : "NOT ACAH", ev.pitch_hold.summary);
+  if (ev.objective_terms != 0.0) {
+    fmt::print(
+        "Objective (objective phase): J + weight x objective-class g = {:.4f} {:+.4f} = {:.4f} "
+        "deg^2 s\n",
+        ev.control_effort, ev.objective_terms, ev.goal());
+  }
   fmt::print("Objective: control effort J = {:.4f} deg^2 s (roll {:.4f}, pitch {:.4f}); {}\n",
              ev.control_effort, ev.roll.control_effort, ev.pitch.control_effort,
              ev.feasible

@@ -40,6 +40,15 @@ Json OptimizationToJson(const Optimizer& opt) {
   j["summary"] = s.OneLine();
   j["phase"] = std::string(ToString(s.phase));
   j["soft_unmet"] = s.soft_unmet;
+  j["soft_unmet_constraints"] = Json::array();
+  if (!s.soft_unmet.empty()) {
+    for (const ConstraintValue& c : opt.current().constraints) {
+      if (c.on && c.cls == ConstraintClass::kSoft && (!c.known || c.value > 0.0)) {
+        j["soft_unmet_constraints"].push_back(
+            {{"name", c.name}, {"value", c.known ? Json(c.value) : Json(nullptr)}});
+      }
+    }
+  }
   j["design_margin"] = opt.problem().settings.constraints.design_margin;
   j["function_evaluations"] = s.function_evaluations;
   j["gradient_evaluations"] = s.gradient_evaluations;
@@ -184,6 +193,7 @@ Json TrialToJson(const MarginTrial& t) {
           {"control_effort_deg2_s", t.control_effort},
           {"wall_time_s", t.summary.wall_time_s},
           {"message", t.summary.message},
+          {"blocking", t.blocking},
           {"design", DesignToJson(t.design)}};
 }
 
@@ -191,6 +201,10 @@ Json TrialToJson(const MarginTrial& t) {
 // complete optimizations (core/optimize/margin_search.hpp); the design at it is re-evaluated and
 // checked, and saved to the session with that margin.
 int RunMaxMargin(const OptimizeOptions& o, const ProblemOptions& po) {
+  if (po.design_margin_percent) {
+    throw UsageError(
+        "--margin cannot be given with --max-margin: the search sets the design margin itself.");
+  }
   const Case c =
       o.no_save ? LoadCaseForCommand(o.session) : LoadCaseForWriting(o.session, "rotorhq optimize");
   const OptimizerSettings s = SettingsFor(c.session, o);
@@ -232,6 +246,8 @@ int RunMaxMargin(const OptimizeOptions& o, const ProblemOptions& po) {
             "{:6.1f} s  ({}: {})\n",
             i + 1, 100 * t.margin, t.met ? "met    " : "NOT MET", t.summary.iterations,
             t.control_effort, t.summary.wall_time_s, ToString(t.summary.status), t.summary.message);
+        if (!t.blocking.empty())
+          fmt::print("                   not met at its end: {}\n", t.blocking);
         std::fflush(stdout);
       },
       &cancel);
@@ -265,6 +281,7 @@ int RunMaxMargin(const OptimizeOptions& o, const ProblemOptions& po) {
     j["case"] = c.label;
     j["status"] = std::string(ToString(r.status));
     j["max_margin"] = r.max_margin;
+    j["design_margin"] = r.max_margin;  // the margin of the design reported
     j["max_margin_percent"] = 100 * r.max_margin;
     j["not_met_margin"] = r.not_met ? Json(*r.not_met) : Json(nullptr);
     j["message"] = r.message;
@@ -299,6 +316,8 @@ int RunMaxMargin(const OptimizeOptions& o, const ProblemOptions& po) {
 
 int RunOptimize(const OptimizeOptions& o, const ProblemOptions& po) {
   if (o.max_margin) return RunMaxMargin(o, po);
+  if (o.margin_tolerance_percent)
+    throw UsageError("--margin-tolerance is an option of --max-margin, which is not given.");
   // Held for the whole run: a workbench (or another optimize) must not write the session meanwhile.
   const Case c =
       o.no_save ? LoadCaseForCommand(o.session) : LoadCaseForWriting(o.session, "rotorhq optimize");

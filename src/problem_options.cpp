@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <map>
 #include <utility>
 
 #include "core/model/units.hpp"
@@ -48,6 +49,28 @@ void CheckConstraintId(const std::string& id, std::string_view option) {
       fmt::format("{}: \"{}\" is not a constraint (the constraints are: {}).", option, id, list));
 }
 
+// Throws when an id is given to two of the class options (--constrain, --soft, --objective,
+// --check-only, --off): which one would win is not the user's to guess.
+void CheckNoConflicts(const ProblemOptions& o) {
+  std::map<std::string, std::string_view> given;
+  for (const auto& [ids, option] :
+       std::initializer_list<std::pair<const std::vector<std::string>*, std::string_view>>{
+           {&o.constrain, "--constrain"},
+           {&o.soft, "--soft"},
+           {&o.objective, "--objective"},
+           {&o.check_only, "--check-only"},
+           {&o.off, "--off"}}) {
+    for (const std::string& id : *ids) {
+      const auto [it, inserted] = given.emplace(id, option);
+      if (!inserted && it->second != option) {
+        throw std::invalid_argument(
+            fmt::format("\"{}\" is given to both {} and {}: give each constraint one class.", id,
+                        it->second, option));
+      }
+    }
+  }
+}
+
 // Sets the class of each id of `ids` (the option `option`), which must be a constraint.
 void SetClasses(const std::vector<std::string>& ids, ConstraintClass c, std::string_view option,
                 ConstraintSettings& settings) {
@@ -75,6 +98,7 @@ Problem MakeProblem(const Case& c, const ProblemOptions& o, ConstraintSet set) {
     settings.maneuvers.pitch_amplitude_rad = *o.pitch_amplitude_deg * kDegToRad;
   if (o.rotor_margin_per_s)
     settings.constraints.rotor_stability_margin_per_s = *o.rotor_margin_per_s;
+  CheckNoConflicts(o);
   SetClasses(o.constrain, ConstraintClass::kHard, "--constrain", settings.constraints);
   SetClasses(o.soft, ConstraintClass::kSoft, "--soft", settings.constraints);
   SetClasses(o.objective, ConstraintClass::kObjective, "--objective", settings.constraints);

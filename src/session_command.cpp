@@ -92,6 +92,16 @@ void PrintSummary(const std::string& path, const sessions::LoadedSession& loaded
       "Constraints: charts {}, {}, {}, {}; rotor margin {:g} 1/s, closed-loop margin {:g} 1/s\n",
       c.roll_quickness_chart, c.pitch_quickness_chart, c.roll_bandwidth_chart,
       c.pitch_bandwidth_chart, c.rotor_stability_margin_per_s, c.closed_loop_margin_per_s);
+  std::string classes;
+  for (const auto& [id, cls] : c.classes)
+    classes += fmt::format("{}{} {}", classes.empty() ? "" : ", ", id, ToString(cls));
+  std::string off;
+  for (const std::string& id : c.off) off += (off.empty() ? "" : ", ") + id;
+  fmt::print(
+      "Classes: {} (the others their defaults); switched off: {}; design margin {:g} %, "
+      "objective weight {:g} deg^2 s\n",
+      classes.empty() ? "defaults" : classes, off.empty() ? "none" : off, 100 * c.design_margin,
+      c.objective_weight);
   const auto& o = s.optimizer;
   fmt::print(
       "Optimizer: {}, quickness gradients roll {} / pitch {} (fits weighted {}), {} effort "

@@ -48,8 +48,18 @@ MarginTrial RunTrial(const Problem& base, double margin, const Design& start,
   t.start = start;
   t.design = opt.current().design;
   t.summary = opt.summary();
-  t.met = opt.current().ok() && opt.current().feasible;
+  // A cancelled run's design is not an optimum at this margin: not counted as met.
+  t.met = opt.current().ok() && opt.current().feasible &&
+          t.summary.status != OptimizerStatus::kCancelled;
   t.control_effort = opt.current().control_effort;
+  if (!t.met && opt.current().ok()) {
+    for (const ConstraintValue& c : opt.current().constraints) {
+      if (!c.enforced || (c.known && c.value <= 0.0)) continue;
+      t.blocking +=
+          (t.blocking.empty() ? "" : ", ") +
+          (c.known ? fmt::format("{} (g {:+.4g})", c.name, c.value) : c.name + " (unknown)");
+    }
+  }
   return t;
 }
 

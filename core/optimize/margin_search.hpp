@@ -50,6 +50,9 @@ struct MarginTrial {
   Design design;      ///< its final design
   OptimizerSummary summary;
   double control_effort = 0;  ///< J of the final design, deg^2 s
+  /// Not met: the hard constraints violated (or unknown) at its final design, with g, e.g. "roll
+  /// attitude hold (g +0.021)"; "" when met.
+  std::string blocking;
 };
 
 enum class MarginSearchStatus {

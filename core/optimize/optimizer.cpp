@@ -31,13 +31,18 @@ std::string_view ToString(OptimizerStatus s) {
 
 std::string OptimizerSummary::OneLine() const {
   const bool effort = initial_phase == ObjectivePhase::kObjective &&
-                      phase == ObjectivePhase::kObjective && final_feasible;
+                      phase == ObjectivePhase::kObjective && final_feasible &&
+                      initial_objective == initial_control_effort &&
+                      final_objective == final_control_effort;
   return fmt::format(
       "{} after {} iterations ({} rejected candidates, {} evaluations): {} {:.4g} -> {:.4g}{}, "
       "final design {}{}",
       ToString(status), iterations, rejected, function_evaluations,
       effort ? "control effort" : "objective", initial_objective, final_objective,
-      effort ? " deg^2 s" : "", final_feasible ? "feasible" : "INFEASIBLE",
+      effort ? " deg^2 s"
+             : fmt::format(" (control effort {:.4g} -> {:.4g} deg^2 s)", initial_control_effort,
+                           final_control_effort),
+      final_feasible ? "feasible" : "INFEASIBLE",
       soft_unmet.empty() ? "" : ", soft constraints not met: " + soft_unmet);
 }
 
@@ -276,9 +281,9 @@ IterationRecord RecordOfEvaluation(const Evaluation& ev, const std::string& kind
 IterationRecord Optimizer::MakeRecord(const Evaluation& ev, const std::string& kind, bool accepted,
                                       const std::string& note) const {
   IterationRecord r = RecordOfEvaluation(ev, kind, accepted, settings_, note);
-  if (accepted && ev.ok()) {
-    // An accepted design is in the optimizer's phase (which has gone on to the objective when the
-    // soft constraints cannot be met).
+  if (ev.ok()) {
+    // A record is of the optimizer's phase (which has gone on to the objective when the soft
+    // constraints cannot be met), and so is its objective (a rejected candidate's too).
     r.phase = ToString(phase_);
     r.objective = PhaseObjective(ev, phase_);
   }
@@ -302,10 +307,8 @@ void Optimizer::Finish(OptimizerStatus status, std::string message) {
   summary_.final_objective = current_->ok() ? PhaseObjective(*current_, phase_) : std::nan("");
   summary_.phase = phase_;
   if (!summary_.soft_unmet.empty()) {
-    summary_.message +=
-        "; soft constraints not met (held no worse while the objective was "
-        "minimized): " +
-        summary_.soft_unmet;
+    summary_.message += "; soft constraints not met (the objective phase held them no worse): " +
+                        summary_.soft_unmet;
   }
   summary_.final_control_effort = current_->control_effort;
   summary_.final_feasible = current_->ok() && current_->feasible;

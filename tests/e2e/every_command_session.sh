@@ -70,5 +70,29 @@ for name in "${names[@]}"; do
     fail "gradient --constraint '$name' is refused: $(head -c 200 "$tmp/err")"
 done
 
+# Classes and the design margin on the command line: one class per constraint (a second is refused,
+# exit 2, naming both options), the margin in range, a switched-off constraint reported as off, and
+# the margin in force in eval --json.
+"$exe" eval --soft "pitch quickness" --objective "pitch quickness" >/dev/null 2>"$tmp/err"
+[ $? = 2 ] && grep -q -- "--soft and --objective" "$tmp/err" ||
+  fail "two classes for one constraint are not refused: $(head -c 200 "$tmp/err")"
+"$exe" eval --margin 60 >/dev/null 2>"$tmp/err"
+[ $? = 2 ] && grep -q "design margin" "$tmp/err" || fail "--margin 60 is not refused"
+"$exe" optimize --max-margin --margin 10 --no-save >/dev/null 2>"$tmp/err"
+[ $? = 2 ] || fail "--margin with --max-margin is not refused"
+"$exe" eval --json --margin 10 --off "heave response" --soft "yaw bandwidth" >"$tmp/m.json" ||
+  fail "eval --margin 10 --off ... failed"
+python3 - "$tmp/m.json" <<'PY' || fail "eval --json classes/margin: $(cat "$tmp/py.err" 2>/dev/null)"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert abs(d["design_margin"] - 0.10) < 1e-12, d["design_margin"]
+c = {x["name"]: x for x in d["constraints"]}
+assert c["heave response"]["status"] == "off" and c["heave response"]["feasible"] is None
+assert c["yaw bandwidth"]["class"] == "soft"
+assert all(x["class"] in ("hard", "soft", "objective", "check-only") for x in d["constraints"])
+q = c["pitch quickness"]
+assert abs(q["margin_to_boundary_percent"] - q["margin_to_shifted_boundary_percent"] - 10) < 1e-9
+PY
+
 [ "$failures" = 0 ] || { echo "$failures failure(s)"; exit 1; }
-echo "all passed: ${#commands[@]} commands take --session"
+echo "all passed: ${#commands[@]} commands take --session; classes and margins on the command line"

@@ -225,9 +225,10 @@ std::vector<ConstraintRow> ConstraintRows(const Problem& problem, const Evaluati
     } else if (kind == ConstraintKind::kHeave) {
       r.unit = std::string(1, '-');
       r.gradient.assign("fd");
-      r.value_text = ev.heave.ok() ? fmt::format("T {} s, τ {} s", FormatFixed(ev.heave.t_hdot1_s, 2),
-                                                 FormatFixed(ev.heave.tau_heq_s, 2))
-                                   : std::string("fit not valid");
+      r.value_text = ev.heave.ok()
+                         ? fmt::format("T {} s, τ {} s", FormatFixed(ev.heave.t_hdot1_s, 2),
+                                       FormatFixed(ev.heave.tau_heq_s, 2))
+                         : std::string("fit not valid");
     } else if (kind == ConstraintKind::kCoupling) {
       r.unit = std::string(1, '-');
       r.gradient.assign("fd");
@@ -244,8 +245,8 @@ std::vector<ConstraintRow> ConstraintRows(const Problem& problem, const Evaluati
       const double margin = kind == ConstraintKind::kRotorStability
                                 ? problem.settings.constraints.rotor_stability_margin_per_s
                                 : problem.settings.constraints.closed_loop_margin_per_s;
-      r.value_text =
-          c.known ? fmt::format("Re λ {} 1/s", FormatFixed(c.value - margin, 3)) : "unknown";
+      r.value_text = c.known ? fmt::format("Re λ {} 1/s", FormatFixed(c.boundary_value - margin, 3))
+                             : "unknown";
     }
     // The fallback first: it is what the user must not miss when the detail is cut to the width.
     if (!r.fallback.empty()) r.detail = r.fallback + (r.detail.empty() ? "" : "; " + r.detail);

@@ -33,14 +33,15 @@ int PhaseRank(const std::string& phase) {
   return -1;
 }
 
-// The accepted records' phases never go back (feasibility, then soft, then objective).
+// The records' phases never go back (feasibility, then soft, then objective), the rejected
+// candidates' included; returns the accepted records' phases in order.
 std::vector<std::string> AcceptedPhases(const Optimizer& opt) {
   std::vector<std::string> phases;
   int last = -1;
   for (const IterationRecord& r : opt.history()) {
-    if (!r.accepted) continue;
-    EXPECT_GE(PhaseRank(r.phase), last) << "k " << r.k;
+    EXPECT_GE(PhaseRank(r.phase), last) << "k " << r.k << " " << r.kind;
     last = std::max(last, PhaseRank(r.phase));
+    if (!r.accepted) continue;
     if (phases.empty() || phases.back() != r.phase) phases.push_back(r.phase);
   }
   return phases;
