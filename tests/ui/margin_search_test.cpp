@@ -105,8 +105,9 @@ TEST(MarginSearchKey, StartsShowsProgressAndAdoptsTheResult) {
   EXPECT_EQ(b.margin_search.starts[0].problem, b.wb().problem());
   EXPECT_TRUE(Has(b.Message(), "x stops it")) << b.Message();
   EXPECT_TRUE(b.ctl->Busy());
-  EXPECT_TRUE(Has(b.Snap().status.activity, "the first optimization, at 0 %"))
+  EXPECT_TRUE(Has(b.Snap().status.activity, "margin search: at 0 % (x stops)"))
       << b.Snap().status.activity;
+  EXPECT_EQ(b.Snap().optimizer.state, "margin search");  // the header's state, not "idle"
 
   b.margin_search.Trial(0.0, true);
   b.margin_search.Trial(0.5, false);
@@ -115,7 +116,7 @@ TEST(MarginSearchKey, StartsShowsProgressAndAdoptsTheResult) {
   EXPECT_TRUE(b.ctl->Poll());  // new trials: a new frame
   const StatusView st = b.Snap().status;
   EXPECT_TRUE(st.busy);
-  EXPECT_EQ(st.activity, "margin search (x stops): 3 optimizations, 25.0 % met, 50.0 % not met");
+  EXPECT_EQ(st.activity, "margin search: 3 optimizations, 25.0 % met, 50.0 % not (x stops)");
   EXPECT_DOUBLE_EQ(st.busy_seconds, 41.0);
 
   b.Keys("F");

@@ -69,11 +69,12 @@ std::string Controller::MarginSearchActivity() const {
     else
       not_met = std::min(not_met.value_or(t.margin), t.margin);
   }
-  std::string text = "margin search (x stops): ";
-  text += trials.empty() ? std::string("the first optimization, at 0 %") : Optimizations(trials.size());
+  // Short enough for 80 columns with the elapsed time the status bar adds.
+  std::string text = "margin search: ";
+  text += trials.empty() ? std::string("at 0 %") : Optimizations(trials.size());
   if (met) text += fmt::format(", {} met", Percent(*met));
-  if (not_met) text += fmt::format(", {} not met", Percent(*not_met));
-  return text;
+  if (not_met) text += fmt::format(", {} not", Percent(*not_met));
+  return text + " (x stops)";
 }
 
 bool Controller::TakeMarginSearch() {
@@ -99,9 +100,10 @@ bool Controller::TakeMarginSearch() {
         return true;
       }
       LeaveHistory();
-      Info(fmt::format("design-margin search ({}): {}. Adopted: its design with a {} design margin, "
-                       "being evaluated; u undoes both",
-                       ran, r->message, Percent(r->max_margin)));
+      Info(
+          fmt::format("design-margin search ({}): {}. Adopted: its design with a {} design margin, "
+                      "being evaluated; u undoes both",
+                      ran, r->message, Percent(r->max_margin)));
       return true;
     }
     case MarginSearchStatus::kCancelled: {
@@ -109,10 +111,10 @@ bool Controller::TakeMarginSearch() {
       std::optional<double> met;
       for (const MarginTrial& t : r->trials)
         if (t.met) met = std::max(met.value_or(t.margin), t.margin);
-      Info(fmt::format("design-margin search stopped ({}): nothing changed{}", ran,
-                       met ? fmt::format(" (the largest margin met before it stopped: {})",
-                                         Percent(*met))
-                           : std::string()));
+      Info(fmt::format(
+          "design-margin search stopped ({}): nothing changed{}", ran,
+          met ? fmt::format(" (the largest margin met before it stopped: {})", Percent(*met))
+              : std::string()));
       return true;
     }
     case MarginSearchStatus::kInfeasibleAtZero:

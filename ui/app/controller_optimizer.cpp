@@ -187,6 +187,8 @@ OptimizerView Controller::OptimizerPanel() const {
   o.in_run = opt.prepared() && !HasEnded(opt.state());
   o.run_iteration = std::max(0, o.iteration - run_start_k_);
   o.state = opt.available() ? std::string(ToString(opt.state())) : "unavailable";
+  // The design-margin search runs its own optimizations: the header says so, not "idle".
+  if (MarginSearchRunning()) o.state = "margin search";
   o.status = optimizer_status_;
   return o;
 }
