@@ -266,6 +266,20 @@ std::string_view ToString(ObjectivePhase phase) {
   return i < kNames.size() ? kNames[i] : "?";
 }
 
+double Evaluation::objective() const { return objective(ObjectivePhaseOf(*this)); }
+
+double Evaluation::objective(ObjectivePhase phase) const {
+  switch (phase) {
+    case ObjectivePhase::kFeasibility:
+      return violation;
+    case ObjectivePhase::kSoft:
+      return soft_violation;
+    case ObjectivePhase::kObjective:
+      return goal();
+  }
+  return violation;
+}
+
 void SumConstraints(Evaluation& ev, const ConstraintSettings& settings) {
   ev.violation = 0.0;
   ev.soft_violation = 0.0;

@@ -123,6 +123,14 @@ struct ManeuverEvaluation {
 
 enum class EvaluationStatus { kOk, kTrimFailed, kSimulationFailed, kCancelled };
 
+/// The optimizer's phases (CONDUIT's): make the hard constraints hold, then the soft ones, then
+/// minimize the objective.
+enum class ObjectivePhase {
+  kFeasibility,  ///< minimize the sum of the hard constraints' violations
+  kSoft,         ///< minimize the soft ones' violations, the hard ones held
+  kObjective,    ///< minimize Evaluation::goal(), the hard and the met soft ones held
+};
+
 struct Evaluation {
   Design design;
   EvaluationStatus status = EvaluationStatus::kOk;
@@ -167,7 +175,9 @@ struct Evaluation {
   /// violations when infeasible, else the soft violations when a soft constraint is unmet, else
   /// goal(). (The optimizer's phase can differ: it goes on to the objective when the soft
   /// constraints cannot be met.)
-  double objective() const { return !feasible ? violation : !soft_met() ? soft_violation : goal(); }
+  double objective() const;
+  /// The objective of `phase`: the hard violation, the soft violation, or goal().
+  double objective(ObjectivePhase phase) const;
   double seconds = 0;  ///< wall time of the evaluation
   bool ok() const { return status == EvaluationStatus::kOk; }
 };
@@ -193,14 +203,6 @@ struct EvaluateOptions {
 /// satisfied), and `feasible` = known and g <= 0 (what the evaluation's feasibility counts).
 ConstraintValue EvaluateConstraint(const ConstraintDefinition& definition, const Problem& problem,
                                    const Evaluation& stages);
-
-/// The optimizer's phases (CONDUIT's): make the hard constraints hold, then the soft ones, then
-/// minimize the objective.
-enum class ObjectivePhase {
-  kFeasibility,  ///< minimize the sum of the hard constraints' violations
-  kSoft,         ///< minimize the soft ones' violations, the hard ones held
-  kObjective,    ///< minimize Evaluation::goal(), the hard and the met soft ones held
-};
 
 /// "feasibility", "soft", "objective" (what records store).
 std::string_view ToString(ObjectivePhase phase);

@@ -127,18 +127,6 @@ CandidateVerdict JudgeCandidate(const Evaluation& current, const Evaluation& can
   return JudgeCandidate(current, candidate, ObjectivePhaseOf(current));
 }
 
-double PhaseObjective(const Evaluation& ev, ObjectivePhase phase) {
-  switch (phase) {
-    case ObjectivePhase::kFeasibility:
-      return ev.violation;
-    case ObjectivePhase::kSoft:
-      return ev.soft_violation;
-    case ObjectivePhase::kObjective:
-      return ev.goal();
-  }
-  return ev.objective();
-}
-
 CandidateVerdict JudgeCandidate(const Evaluation& current, const Evaluation& candidate,
                                 ObjectivePhase phase) {
   CandidateVerdict v;
@@ -285,7 +273,7 @@ IterationRecord Optimizer::MakeRecord(const Evaluation& ev, const std::string& k
     // A record is of the optimizer's phase (which has gone on to the objective when the soft
     // constraints cannot be met), and so is its objective (a rejected candidate's too).
     r.phase = ToString(phase_);
-    r.objective = PhaseObjective(ev, phase_);
+    r.objective = ev.objective(phase_);
   }
   r.k = accepted_;
   r.function_evaluations = summary_.function_evaluations;
@@ -304,7 +292,7 @@ void Optimizer::Finish(OptimizerStatus status, std::string message) {
   summary_.status = status;
   summary_.message = std::move(message);
   summary_.iterations = accepted_;
-  summary_.final_objective = current_->ok() ? PhaseObjective(*current_, phase_) : std::nan("");
+  summary_.final_objective = current_->ok() ? current_->objective(phase_) : std::nan("");
   summary_.phase = phase_;
   if (!summary_.soft_unmet.empty()) {
     summary_.message += "; soft constraints not met (the objective phase held them no worse): " +
@@ -619,7 +607,7 @@ std::optional<IterationRecord> Optimizer::Step() {
     }
     // Accepted.
     const ObjectivePhase old_phase = phase_;
-    const double old_objective = PhaseObjective(cur, phase_);
+    const double old_objective = cur.objective(phase_);
     const Design old_design = cur.design;
     const std::array<double, kNumDesignVariables> old_grad =
         PhaseObjectiveGradient(*gradient_, cur, phase_, weight);
@@ -671,7 +659,7 @@ std::optional<IterationRecord> Optimizer::Step() {
     rec.fallbacks = step_fallbacks;
     Emit(rec);
     summary_.iterations = accepted_;
-    summary_.final_objective = PhaseObjective(*current_, phase_);
+    summary_.final_objective = current_->objective(phase_);
     summary_.final_control_effort = current_->control_effort;
     summary_.final_feasible = current_->feasible;
     summary_.phase = phase_;

@@ -69,9 +69,6 @@ CandidateVerdict JudgeCandidate(const Evaluation& current, const Evaluation& can
 CandidateVerdict JudgeCandidate(const Evaluation& current, const Evaluation& candidate,
                                 ObjectivePhase phase);
 
-/// The objective of `phase` at `ev`: the hard violation, the soft violation, or ev.goal().
-double PhaseObjective(const Evaluation& ev, ObjectivePhase phase);
-
 /// The soft constraints `ev` does not meet with their g, ", "-separated ("" if none).
 std::string SoftUnmetText(const Evaluation& ev);
 
