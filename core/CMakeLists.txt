@@ -21,7 +21,7 @@ endfunction()
 rotorhq_core_layer(model PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)
 rotorhq_core_layer(analysis
   PUBLIC rotorhq_core_model
-  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
+  PRIVATE SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
           fmt::fmt Threads::Threads)
 rotorhq_core_layer(hq PUBLIC rotorhq_core_analysis PRIVATE fmt::fmt)
 rotorhq_core_layer(design PUBLIC rotorhq_core_hq PRIVATE fmt::fmt Threads::Threads)

@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// RAII wrapper of SUNDIALS CVODE (BDF, dense direct linear solver). Every CVODE return flag is
+/// RAII wrapper of SUNDIALS CVODES (BDF, dense direct linear solver), optionally with forward
+/// sensitivity analysis (staggered corrector). Every CVODE return flag is
 /// checked and reported with the function's name; CVODE's own error printing is routed into
 /// LastError() (it must never reach the terminal, where it would corrupt the workbench screen). The
 /// right-hand side callback never lets an exception escape into C.
@@ -23,6 +24,13 @@ struct CvodeOptions {
   /// linearization about trim) instead of difference quotients: it only changes the iteration's
   /// convergence, not the accuracy of the solution, which the error test controls.
   std::optional<Eigen::MatrixXd> constant_jacobian;
+  /// If set, CVODE's Newton matrix uses this exact Jacobian J = df/dy (n x n, zeroed on entry) at
+  /// (t, y) (CVodeSetJacFn); it takes precedence over constant_jacobian. Returns 0 on success,
+  /// > 0 for a recoverable error (also when J is not finite), < 0 for an unrecoverable one; an
+  /// exception is caught and reported as an unrecoverable error.
+  std::function<int(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
+                    Eigen::Ref<Eigen::MatrixXd> J)>
+      jacobian;
 };
 
 struct CvodeStats {
@@ -31,6 +39,11 @@ struct CvodeStats {
   long jacobian_evaluations = 0;
   long error_test_failures = 0;
   long nonlinear_convergence_failures = 0;
+  /// Calls of the sensitivity right-hand side since the last (re)initialization
+  /// (CVodeGetSensNumRhsEvals); 0 without sensitivities.
+  long sensitivity_rhs_evaluations = 0;
+  /// Error test failures of the sensitivities (CVodeGetSensNumErrTestFails); 0 without them.
+  long sensitivity_error_test_failures = 0;
 };
 
 class CvodeIntegrator {
@@ -50,7 +63,8 @@ class CvodeIntegrator {
   /// says why. With root functions set, it stops early at a root (RootFound() then lists them);
   /// call it again with the same t_out to go on.
   bool AdvanceTo(double t_out, Eigen::VectorXd& y);
-  /// Time reached by the last AdvanceTo (t_out, or the root's time when it stopped at a root).
+  /// Time reached by the last AdvanceTo (t_out, or the root's time when it stopped at a root); the
+  /// start or restart time before the first.
   double TimeReached() const { return t_reached_; }
 
   /// g(t, y, gout) fills gout (size n_roots) with functions whose zero crossings CVODE locates
@@ -64,9 +78,41 @@ class CvodeIntegrator {
   const std::vector<int>& RootFound() const { return roots_found_; }
   /// Restarts the integration at (t, y) with the same options and root functions (CVodeReInit):
   /// used at input corners, where the right-hand side's derivative and the root functions may jump.
+  /// With sensitivities enabled they stay continuous: they are read at t (CVodeGetSensDky, so t
+  /// must lie in the last step taken, as TimeReached() does) and re-initialized with those
+  /// (CVodeSensReInit). Throws std::runtime_error naming the CVODE function on failure.
   void Restart(double t, const Eigen::VectorXd& y);
   /// Forbid CVODE to step past t (an input corner); cleared automatically once reached.
   bool SetStopTime(double t);
+
+  /// dS/dt = (df/dy) S + df/dp for all ns parameters at once: S and Sdot are n x ns (column j =
+  /// parameter j). ydot = f(t, y) comes from CVODES. Returns 0 on success, > 0 for a recoverable
+  /// error (also when Sdot is not finite), < 0 for an unrecoverable one (set a message with
+  /// SetCallbackError first); an exception is caught and reported as an unrecoverable error.
+  using SensitivityRhs = std::function<int(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
+                                           const Eigen::Ref<const Eigen::VectorXd>& ydot,
+                                           const Eigen::Ref<const Eigen::MatrixXd>& S,
+                                           Eigen::Ref<Eigen::MatrixXd> Sdot)>;
+  /// Turns on forward sensitivity analysis (CVodeSensInit, CV_STAGGERED, the user's right-hand
+  /// side, sensitivities in the error test: CVodeSetSensErrCon true) from S0 (n x ns, ns >= 1) at
+  /// the integrator's current time, TimeReached(); if steps were already taken, the state
+  /// integration restarts there (CVodeReInit), since CVODES starts sensitivities only with a fresh
+  /// step history. `absolute_tolerance` is n x ns (column j the absolute tolerances of S's column
+  /// j, CVodeSensSVtolerances), the relative tolerance that of the state. Throws
+  /// std::runtime_error naming the CVODE function on failure (or when already enabled),
+  /// std::invalid_argument on size mismatch, an empty fS or a negative tolerance.
+  void EnableSensitivities(SensitivityRhs fS, const Eigen::MatrixXd& S0,
+                           const Eigen::MatrixXd& absolute_tolerance);
+  /// True once EnableSensitivities succeeded.
+  bool SensitivitiesEnabled() const;
+  /// The sensitivities (n x ns) at TimeReached() (after a successful AdvanceTo, including one that
+  /// stopped at a root), via CVodeGetSensDky at that time. Returns false with LastError() set on
+  /// failure or when sensitivities are not enabled.
+  bool Sensitivities(Eigen::MatrixXd& S);
+  /// Restart that also re-initializes the sensitivities (CVodeSensReInit) to S (n x ns). Throws
+  /// std::logic_error if sensitivities are not enabled, std::invalid_argument on size mismatch,
+  /// std::runtime_error naming the CVODE function on failure.
+  void Restart(double t, const Eigen::VectorXd& y, const Eigen::MatrixXd& S);
 
   const std::string& LastError() const { return error_; }
   CvodeStats Stats() const;
@@ -75,6 +121,9 @@ class CvodeIntegrator {
 
  private:
   struct Impl;
+  // CVodeReInit at (t, y) and, if S is given, CVodeSensReInit with it; throws on failure.
+  void ReInit(double t, const Eigen::VectorXd& y, const Eigen::MatrixXd* S);
+
   std::unique_ptr<Impl> impl_;
   std::string error_;
   std::string callback_error_;
