@@ -90,6 +90,23 @@ void BM_RollManeuver(benchmark::State& state) {
 }
 BENCHMARK(BM_RollManeuver)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// The same manoeuvre (with root finding) with CVODE's Newton matrix from the constant trim
+// Jacobian (0) or the exact Jacobian of the nonlinear model by automatic differentiation (1).
+void BM_RollManeuverJacobian(benchmark::State& state) {
+  const auto& s = S();
+  SimulationOptions o;
+  o.duration_s = 4.0;
+  o.sample_rate_hz = 200.0;
+  o.relative_tolerance = 1e-8;
+  o.watch = {WatchedSignal::State(kPhi, kNumStates), WatchedSignal::State(kP, kNumStates)};
+  o.exact_jacobian = state.range(0) != 0;
+  state.SetLabel(o.exact_jacobian ? "exact Jacobian (AD)" : "constant trim Jacobian");
+  const std::vector<StepInput> in = {{kLateral, 20.0 * std::numbers::pi / 180, 0.0, 0.2}};
+  for (auto _ : state)
+    benchmark::DoNotOptimize(SimulateNonlinear(s.m, s.trim, in, o, &s.lin.closed_loop.A));
+}
+BENCHMARK(BM_RollManeuverJacobian)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // The response-type check of one axis on the 34-state closed loop.
 void BM_AttitudeHold(benchmark::State& state) {
   const auto& s = S();

@@ -90,10 +90,36 @@ void BM_WholeGradient(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_WholeGradient)
+    ->Arg(static_cast<int>(GradientMethod::kExact))
     ->Arg(static_cast<int>(GradientMethod::kFull))
     ->Arg(static_cast<int>(GradientMethod::kTf3))
     ->Arg(static_cast<int>(GradientMethod::kTf31))
     ->Arg(static_cast<int>(GradientMethod::kSs10))
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+
+// One full evaluation of the default design (trim, linearization, modes, both manoeuvres, every
+// constraint): the unit the exact gradient's cost is compared with.
+void BM_FullEvaluation(benchmark::State& state) {
+  const auto& s = S();
+  for (auto _ : state) benchmark::DoNotOptimize(Evaluate(s.problem, s.base.design));
+}
+BENCHMARK(BM_FullEvaluation)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+// Every gradient the optimizer needs (all constraints and the objective) by one method.
+void BM_ProblemGradient(benchmark::State& state) {
+  const auto& s = S();
+  const auto method = static_cast<GradientMethod>(state.range(0));
+  state.SetLabel(std::string(ToString(method)));
+  for (auto _ : state) {
+    PerturbationSet set(s.problem, s.base, GradientOptions{});
+    benchmark::DoNotOptimize(ComputeProblemGradient(set, method, method));
+  }
+}
+BENCHMARK(BM_ProblemGradient)
+    ->Arg(static_cast<int>(GradientMethod::kExact))
+    ->Arg(static_cast<int>(GradientMethod::kFull))
+    ->Arg(static_cast<int>(GradientMethod::kTf3))
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 

@@ -46,7 +46,8 @@ FitWeighting ParseFitWeightingOrThrow(const std::string& text) {
 GradientMethod ParseMethodOrThrow(const std::string& text) {
   if (auto m = ParseGradientMethod(text)) return *m;
   throw UsageError(fmt::format(
-      "unknown gradient method '{}'; use full, full-central, tf3, tf21, tf31, ss4, ss10 or ss14.",
+      "unknown gradient method '{}'; use exact, full, full-central, tf3, tf21, tf31, ss4, ss10 or "
+      "ss14.",
       text));
 }
 
@@ -257,7 +258,7 @@ void RegisterGradientCommand(CLI::App& app, Runner& selected) {
   auto po = std::make_shared<ProblemOptions>();
   auto* cmd = app.add_subcommand("gradient",
                                  "Gradient of a constraint by one method (full, full-central, tf3, "
-                                 "tf21, tf31, ss4, ss10, ss14)");
+                                 "tf21, tf31, ss4, ss10, ss14, exact)");
   cmd->add_option("--method", o->method, "gradient method")->capture_default_str();
   cmd->add_option("--constraint", o->constraint,
                   "constraint name, e.g. 'roll quickness' or pitch-quickness")

@@ -438,7 +438,7 @@ void RegisterOptimizeCommand(CLI::App& app, Runner& selected) {
       "Optimize the design in phases: the hard constraints' violations while infeasible, then the "
       "soft constraints', then the control effort (with any objective-class constraints)");
   cmd->add_option("--gradients", o->gradients,
-                  "quickness gradient method: full, full-central, tf3, tf21, tf31, ss4, ss10, ss14 "
+                  "quickness gradient method: full, full-central, tf3, tf21, tf31, ss4, ss10, ss14, exact "
                   "(default: the session's; tf3)");
   cmd->add_option("--fit-weighting", o->fit_weighting,
                   "Eq. (7) weighting of the tf3/tf21/tf31 fits: per-point or frequency-integral "

@@ -33,6 +33,24 @@ StateVector AveragedAirframeDerivatives(const ModelParameters& m, const StateVec
   return sum / samples;
 }
 
+template <class S>
+StateVectorT<S> AveragedAirframeDerivativesT(const ModelParameters& m,
+                                             const DesignParametersT<S>& d,
+                                             const StateVectorT<S>& x, const ControlsT<S>& controls,
+                                             int samples) {
+  StateVectorT<S> sum = StateVectorT<S>::Zero();
+  for (int j = 0; j < samples; ++j) {
+    const double psi = 2.0 * std::numbers::pi * j / samples;
+    sum += AirframeDerivativesT<S>(m, d, x, controls, psi);
+  }
+  return sum / S(samples);
+}
+
+template StateVectorT<WideJet> AveragedAirframeDerivativesT(const ModelParameters&,
+                                                            const DesignParametersT<WideJet>&,
+                                                            const StateVectorT<WideJet>&,
+                                                            const ControlsT<WideJet>&, int);
+
 StateVector AveragedClosedLoopDerivatives(const ModelParameters& m, const TrimReference& ref,
                                           const StateVector& x, const PilotInputs& pilot,
                                           int samples) {

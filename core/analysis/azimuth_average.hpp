@@ -14,6 +14,13 @@ StateVector AveragedAirframeDerivatives(const ModelParameters& m, const StateVec
                                         const Controls& controls, int samples,
                                         AirframeDiagnostics* diagnostics = nullptr);
 
+/// The same for any scalar type of core/model/scalar.hpp (exact derivatives with jets).
+template <class S>
+StateVectorT<S> AveragedAirframeDerivativesT(const ModelParameters& m,
+                                             const DesignParametersT<S>& d,
+                                             const StateVectorT<S>& x, const ControlsT<S>& controls,
+                                             int samples);
+
 /// Mean of ClosedLoopDerivatives over the same azimuths.
 StateVector AveragedClosedLoopDerivatives(const ModelParameters& m, const TrimReference& ref,
                                           const StateVector& x, const PilotInputs& pilot,

@@ -230,7 +230,8 @@ void CvodeIntegrator::SetRootFunctions(int n_roots, RootFunctions g) {
 }
 
 void CvodeIntegrator::EnableSensitivities(SensitivityRhs fS, const Eigen::MatrixXd& S0,
-                                          const Eigen::MatrixXd& absolute_tolerance) {
+                                          const Eigen::MatrixXd& absolute_tolerance,
+                                          bool error_control) {
   Impl& I = *impl_;
   if (!fS) throw std::invalid_argument("CVODES: the sensitivity right-hand side is empty.");
   if (S0.rows() != I.n || S0.cols() < 1) {
@@ -277,7 +278,8 @@ void CvodeIntegrator::EnableSensitivities(SensitivityRhs fS, const Eigen::Matrix
         "CVodeSensInit", I.cvode_message);
   Check(CVodeSensSVtolerances(I.mem, I.relative_tolerance, I.abstol_S), "CVodeSensSVtolerances",
         I.cvode_message);
-  Check(CVodeSetSensErrCon(I.mem, SUNTRUE), "CVodeSetSensErrCon", I.cvode_message);
+  Check(CVodeSetSensErrCon(I.mem, error_control ? SUNTRUE : SUNFALSE),
+        "CVodeSetSensErrCon", I.cvode_message);
   I.sensitivities_enabled = true;
 }
 

@@ -94,7 +94,8 @@ class CvodeIntegrator {
                                            const Eigen::Ref<const Eigen::MatrixXd>& S,
                                            Eigen::Ref<Eigen::MatrixXd> Sdot)>;
   /// Turns on forward sensitivity analysis (CVodeSensInit, CV_STAGGERED, the user's right-hand
-  /// side, sensitivities in the error test: CVodeSetSensErrCon true) from S0 (n x ns, ns >= 1) at
+  /// side; with `error_control` the sensitivities are in the error test, CVodeSetSensErrCon; without
+  /// it the steps are the state's alone and S is integrated on them) from S0 (n x ns, ns >= 1) at
   /// the integrator's current time, TimeReached(); if steps were already taken, the state
   /// integration restarts there (CVodeReInit), since CVODES starts sensitivities only with a fresh
   /// step history. `absolute_tolerance` is n x ns (column j the absolute tolerances of S's column
@@ -102,7 +103,7 @@ class CvodeIntegrator {
   /// std::runtime_error naming the CVODE function on failure (or when already enabled),
   /// std::invalid_argument on size mismatch, an empty fS or a negative tolerance.
   void EnableSensitivities(SensitivityRhs fS, const Eigen::MatrixXd& S0,
-                           const Eigen::MatrixXd& absolute_tolerance);
+                           const Eigen::MatrixXd& absolute_tolerance, bool error_control = true);
   /// True once EnableSensitivities succeeded.
   bool SensitivitiesEnabled() const;
   /// The sensitivities (n x ns) at TimeReached() (after a successful AdvanceTo, including one that

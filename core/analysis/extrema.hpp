@@ -34,6 +34,11 @@ struct Extremum {
   /// At an input corner where the derivative jumps through zero (not a root of a smooth
   /// derivative).
   bool corner = false;
+  /// Sensitivity runs only (SimulationOptions with a SensitivityRequest): d value / d p along each
+  /// direction integrated, the signal's weights times the state sensitivities at t_s. At a root of
+  /// the signal's derivative this is the total derivative of the extremum's value (the envelope
+  /// theorem: the shift of t_s does not change the value to first order); at a corner t_s is fixed.
+  Eigen::RowVectorXd value_sensitivity;
 };
 
 /// Every local extremum of one signal over a record [0, t_end], in time order, and its end values.
@@ -43,6 +48,8 @@ struct SignalExtrema {
   double final_value = 0.0;
   double final_slope = 0.0;  ///< ds/dt at the end of the record
   double t_end_s = 0.0;
+  /// Sensitivity runs only: d initial_value / d p and d final_value / d p.
+  Eigen::RowVectorXd initial_value_sensitivity, final_value_sensitivity;
 };
 
 /// Classifies a sign change of a derivative d (from d_before to d_after) as an extremum of the

@@ -138,19 +138,29 @@ class ExtremaRecorder {
     const auto& w = watch_[static_cast<std::size_t>(i)];
     return w.state_weights.dot(y) + (w.input_weights.size() ? w.input_weights.dot(u_at_(t)) : 0.0);
   }
-  void Add(int i, double t, const Eigen::VectorXd& y, bool maximum, bool corner) {
-    extrema_[static_cast<std::size_t>(i)].extrema.push_back({t, Value(i, t, y), maximum, corner});
+  // d value / d p of signal i from the state sensitivities S (empty without them).
+  Eigen::RowVectorXd Sensitivity(int i, const Eigen::MatrixXd* S) const {
+    if (S == nullptr) return {};
+    return watch_[static_cast<std::size_t>(i)].state_weights * *S;
   }
-  void Begin(double t, const Eigen::VectorXd& y) {
-    for (int i = 0; i < size(); ++i)
+  void Add(int i, double t, const Eigen::VectorXd& y, bool maximum, bool corner,
+           const Eigen::MatrixXd* S) {
+    extrema_[static_cast<std::size_t>(i)].extrema.push_back(
+        {t, Value(i, t, y), maximum, corner, Sensitivity(i, S)});
+  }
+  void Begin(double t, const Eigen::VectorXd& y, const Eigen::MatrixXd* S) {
+    for (int i = 0; i < size(); ++i) {
       extrema_[static_cast<std::size_t>(i)].initial_value = Value(i, t, y);
+      extrema_[static_cast<std::size_t>(i)].initial_value_sensitivity = Sensitivity(i, S);
+    }
   }
-  void End(double t, const Eigen::VectorXd& y) {
+  void End(double t, const Eigen::VectorXd& y, const Eigen::MatrixXd* S) {
     Eigen::VectorXd g(size());
     if (Derivatives(t, y, g) != 0) g.setZero();
     for (int i = 0; i < size(); ++i) {
       auto& e = extrema_[static_cast<std::size_t>(i)];
       e.final_value = Value(i, t, y);
+      e.final_value_sensitivity = Sensitivity(i, S);
       e.final_slope = g[i];
       e.t_end_s = t;
     }
@@ -167,13 +177,22 @@ class ExtremaRecorder {
   std::vector<SignalExtrema> extrema_;
 };
 
-// Shared driver: integrates `rhs` from y0, samples at the output rate, records via `record`; with
-// watched signals, locates their extrema by root finding and restarts the integration at input
-// corners.
+// Forward sensitivities for Drive: their right-hand side, initial values and tolerances.
+struct SensitivityHooks {
+  CvodeIntegrator::SensitivityRhs rhs;
+  bool error_control = false;
+  Eigen::MatrixXd initial;             // n x ns
+  Eigen::MatrixXd absolute_tolerance;  // n x ns
+};
+
+// Shared driver: integrates `rhs` from y0, samples at the output rate, records via `record` (with
+// the state sensitivities when `sens` is given, else nullptr); with watched signals, locates their
+// extrema by root finding and restarts the integration at input corners.
 template <typename Record>
 SimulationResult Drive(CvodeIntegrator::Rhs rhs, const Eigen::VectorXd& y0, const CvodeOptions& cv,
                        const std::vector<StepInput>& inputs, const SimulationOptions& options,
-                       ExtremaRecorder::InputAt u_at, int num_inputs, Record record) {
+                       ExtremaRecorder::InputAt u_at, int num_inputs, Record record,
+                       const SensitivityHooks* sens = nullptr) {
   SimulationResult result;
   const int samples =
       static_cast<int>(std::floor(options.duration_s * options.sample_rate_hz + 1e-9)) + 1;
@@ -185,6 +204,16 @@ SimulationResult Drive(CvodeIntegrator::Rhs rhs, const Eigen::VectorXd& y0, cons
                   num_inputs);
   }
   CvodeIntegrator integ(std::move(rhs), 0.0, y0, cv);
+  Eigen::MatrixXd S;
+  const Eigen::MatrixXd* S_ptr = nullptr;
+  if (sens) {
+    integ.EnableSensitivities(sens->rhs, sens->initial, sens->absolute_tolerance,
+                              sens->error_control);
+    S = sens->initial;
+    S_ptr = &S;
+  }
+  // The sensitivities at the time the integrator reached (a root, a corner or a sample).
+  auto read_sensitivities = [&] { return !sens || integ.Sensitivities(S); };
   const std::vector<double> corners = Corners(inputs, options.duration_s);
   std::size_t next_corner = 0;
   auto interval_end = [&](double t) {
@@ -197,17 +226,18 @@ SimulationResult Drive(CvodeIntegrator::Rhs rhs, const Eigen::VectorXd& y0, cons
     integ.SetRootFunctions(
         watch->size(), [&](double t, const Eigen::Ref<const Eigen::VectorXd>& y,
                            Eigen::Ref<Eigen::VectorXd> g) { return watch->Derivatives(t, y, g); });
-    watch->Begin(0.0, y0);
+    watch->Begin(0.0, y0, S_ptr);
   }
   // Advances to t_out, recording every root on the way.
   auto advance = [&](double t_out, Eigen::VectorXd& y) {
     while (true) {
       if (!integ.AdvanceTo(t_out, y)) return false;
-      if (integ.RootFound().empty()) return true;
+      if (integ.RootFound().empty()) return read_sensitivities();
       const double tr = integ.TimeReached();
+      if (!read_sensitivities()) return false;
       for (int i = 0; i < watch->size(); ++i) {
         const int dir = integ.RootFound()[static_cast<std::size_t>(i)];
-        if (dir != 0) watch->Add(i, tr, y, dir < 0, false);
+        if (dir != 0) watch->Add(i, tr, y, dir < 0, false, S_ptr);
       }
       if (tr >= t_out) return true;
     }
@@ -234,7 +264,7 @@ SimulationResult Drive(CvodeIntegrator::Rhs rhs, const Eigen::VectorXd& y0, cons
           const bool ok_right = watch->Derivatives(tc, y, right) == 0;
           for (int k = 0; ok_left && ok_right && k < watch->size(); ++k) {
             const int kind = ExtremumKind(left[k], right[k]);
-            if (kind != 0) watch->Add(k, tc, y, kind > 0, true);
+            if (kind != 0) watch->Add(k, tc, y, kind > 0, true, S_ptr);
           }
           integ.Restart(tc, y);
         }
@@ -252,7 +282,7 @@ SimulationResult Drive(CvodeIntegrator::Rhs rhs, const Eigen::VectorXd& y0, cons
       break;
     }
     result.time_s.push_back(t);
-    record(result, i, t, y);
+    record(result, i, t, y, S_ptr);
     if (!ReportProgress(options.progress, t, options.duration_s)) {
       result.status = SimulationStatus::kCancelled;
       result.message = "cancelled";
@@ -264,21 +294,54 @@ SimulationResult Drive(CvodeIntegrator::Rhs rhs, const Eigen::VectorXd& y0, cons
   result.outputs.conservativeResize(n_rec, Eigen::NoChange);
   result.inputs.conservativeResize(n_rec, Eigen::NoChange);
   if (watch && result.ok() && n_rec > 0) {
-    watch->End(result.time_s.back(), y);
+    watch->End(result.time_s.back(), y, S_ptr);
     result.extrema = watch->Take();
   }
   const CvodeStats st = integ.Stats();
   result.steps = st.steps;
   result.rhs_evaluations = st.rhs_evaluations;
+  result.sensitivity_rhs_evaluations = st.sensitivity_rhs_evaluations;
   return result;
 }
 
 }  // namespace
 
+namespace {
+
+// The state as design jets whose derivative along directions[c] is column c of S.
+StateVectorT<DesignJet> SeededState(const Eigen::Ref<const Eigen::VectorXd>& y,
+                                    const Eigen::Ref<const Eigen::MatrixXd>& S,
+                                    const std::vector<int>& directions) {
+  StateVectorT<DesignJet> x;
+  for (int k = 0; k < kNumStates; ++k) {
+    x[k] = DesignJet(y[k], Eigen::Matrix<double, kDesignDirections, 1>::Zero());
+    for (std::size_t c = 0; c < directions.size(); ++c)
+      x[k].derivatives()(directions[c]) = S(k, static_cast<Eigen::Index>(c));
+  }
+  return x;
+}
+
+}  // namespace
+
+Eigen::MatrixXd ClosedLoopJacobian(const ModelParameters& m, const TrimReference& ref,
+                                   const StateVector& x, const PilotInputs& pilot,
+                                   double azimuth_rad) {
+  static_assert(kNumStates <= kWideDirections, "a wide jet holds every state");
+  StateVectorT<WideJet> xj;
+  for (int k = 0; k < kNumStates; ++k) xj[k] = WideJet(x[k], kWideDirections, k);
+  const StateVectorT<WideJet> f = ClosedLoopDerivativesT<WideJet>(
+      m, CastDesign<WideJet>(m.design), CastReference<WideJet>(ref), xj, pilot, azimuth_rad);
+  Eigen::MatrixXd J(kNumStates, kNumStates);
+  for (int k = 0; k < kNumStates; ++k)
+    J.row(k) = f[k].derivatives().head<kNumStates>().transpose();
+  return J;
+}
+
 SimulationResult SimulateNonlinear(const ModelParameters& m, const TrimResult& trim,
                                    const std::vector<StepInput>& inputs,
                                    const SimulationOptions& options,
-                                   const Eigen::MatrixXd* trim_jacobian) {
+                                   const Eigen::MatrixXd* trim_jacobian,
+                                   const SensitivityRequest* sensitivities) {
   options.Validate();
   for (const auto& in : inputs) {
     if (in.channel < 0 || in.channel >= kNumPilotInputs || !std::isfinite(in.amplitude) ||
@@ -311,12 +374,53 @@ SimulationResult SimulateNonlinear(const ModelParameters& m, const TrimResult& t
     cv.absolute_tolerance[i] =
         AbsoluteToleranceFor(s.unit, s.group) * options.absolute_tolerance_scale;
   }
-  if (options.use_trim_jacobian && trim_jacobian) cv.constant_jacobian = *trim_jacobian;
+  if (options.exact_jacobian) {
+    cv.jacobian = [&](double t, const Eigen::Ref<const Eigen::VectorXd>& y,
+                      Eigen::Ref<Eigen::MatrixXd> J) {
+      J = ClosedLoopJacobian(m, ref, y, pilot_at(t), psi0 + om * t);
+      return 0;
+    };
+  } else if (options.use_trim_jacobian && trim_jacobian) {
+    cv.constant_jacobian = *trim_jacobian;
+  }
+  std::optional<SensitivityHooks> hooks;
+  if (sensitivities) {
+    const SensitivityRequest& req = *sensitivities;
+    const auto ns = static_cast<Eigen::Index>(req.directions.size());
+    hooks.emplace();
+    hooks->error_control = req.error_control;
+    hooks->initial.resize(kNumStates, ns);
+    hooks->absolute_tolerance.resize(kNumStates, ns);
+    for (Eigen::Index c = 0; c < ns; ++c) {
+      const int dir = req.directions[static_cast<std::size_t>(c)];
+      hooks->initial.col(c) = req.initial.col(dir);
+      // A sensitivity's error is judged as its state's, per unit of relative change of the
+      // parameter (CVODES's own scaling, with |p| from the caller).
+      const double scale = req.direction_scales.size() == req.directions.size()
+                               ? std::max(std::abs(req.direction_scales[static_cast<std::size_t>(c)]),
+                                          1e-12)
+                               : 1.0;
+      hooks->absolute_tolerance.col(c) = cv.absolute_tolerance / scale;
+    }
+    hooks->rhs = [&m, &req, &pilot_at, om, psi0](
+                     double t, const Eigen::Ref<const Eigen::VectorXd>& y,
+                     const Eigen::Ref<const Eigen::VectorXd>&,
+                     const Eigen::Ref<const Eigen::MatrixXd>& S, Eigen::Ref<Eigen::MatrixXd> Sdot) {
+      const StateVectorT<DesignJet> f = ClosedLoopDerivativesT<DesignJet>(
+          m, req.design, req.reference, SeededState(y, S, req.directions), pilot_at(t),
+          psi0 + om * t);
+      for (int k = 0; k < kNumStates; ++k)
+        for (Eigen::Index c = 0; c < S.cols(); ++c)
+          Sdot(k, c) = f[k].derivatives()(req.directions[static_cast<std::size_t>(c)]);
+      return 0;
+    };
+  }
   SimulationResult r;
   const int samples =
       static_cast<int>(std::floor(options.duration_s * options.sample_rate_hz + 1e-9)) + 1;
   try {
-    auto record = [&](SimulationResult& res, int i, double t, const Eigen::VectorXd& y) {
+    auto record = [&](SimulationResult& res, int i, double t, const Eigen::VectorXd& y,
+                      const Eigen::MatrixXd* S) {
       if (i == 0) {
         res.states.resize(samples, kNumStates);
         res.outputs.resize(samples, kNumControls);
@@ -328,12 +432,28 @@ SimulationResult SimulateNonlinear(const ModelParameters& m, const TrimResult& t
       res.outputs.row(i) << f.controls.theta0, f.controls.theta1c, f.controls.theta1s,
           f.controls.theta_tr;
       res.inputs.row(i) << p.lateral, p.longitudinal, p.collective, p.pedal;
+      if (S != nullptr && sensitivities) {
+        const SensitivityRequest& req = *sensitivities;
+        res.state_sensitivities.push_back(*S);
+        const FcsOutputT<DesignJet> fj = EvaluateFcsT<DesignJet>(
+            m, req.design, req.reference, SeededState(y, *S, req.directions), p);
+        Eigen::MatrixXd du(kNumControls, S->cols());
+        for (Eigen::Index c = 0; c < S->cols(); ++c) {
+          const int dir = req.directions[static_cast<std::size_t>(c)];
+          du(0, c) = fj.controls.theta0.derivatives()(dir);
+          du(1, c) = fj.controls.theta1c.derivatives()(dir);
+          du(2, c) = fj.controls.theta1s.derivatives()(dir);
+          du(3, c) = fj.controls.theta_tr.derivatives()(dir);
+        }
+        res.output_sensitivities.push_back(du);
+      }
     };
     auto u_at = [&](double t) {
       const PilotInputs p = pilot_at(t);
       return Eigen::Vector4d(p.lateral, p.longitudinal, p.collective, p.pedal).eval();
     };
-    r = Drive(rhs, trim.state, cv, inputs, options, u_at, kNumPilotInputs, record);
+    r = Drive(rhs, trim.state, cv, inputs, options, u_at, kNumPilotInputs, record,
+              hooks ? &*hooks : nullptr);
   } catch (const std::runtime_error& e) {
     r.status = SimulationStatus::kIntegratorFailure;
     r.message = e.what();
@@ -374,7 +494,8 @@ SimulationResult SimulateLinear(const LinearModel& model, const std::vector<Step
   const Eigen::VectorXd y0 = x0.size() == n ? x0 : Eigen::VectorXd::Zero(n);
   SimulationResult r;
   try {
-    auto record = [&](SimulationResult& res, int i, double t, const Eigen::VectorXd& y) {
+    auto record = [&](SimulationResult& res, int i, double t, const Eigen::VectorXd& y,
+                      const Eigen::MatrixXd*) {
       if (i == 0) {
         res.states.resize(samples, n);
         res.outputs.resize(samples, model.NumOutputs());

@@ -13,6 +13,7 @@
 #include "core/analysis/linear_model.hpp"
 #include "core/analysis/trim.hpp"
 #include "core/model/progress.hpp"
+#include "core/model/scalar.hpp"
 
 namespace rotorhq {
 
@@ -48,7 +49,32 @@ struct SimulationOptions {
   /// Nonlinear model: weights on the 34 states and the 4 pilot inputs; linear: its states and
   /// inputs.
   std::vector<WatchedSignal> watch;
+  /// Nonlinear model: give CVODE the exact Jacobian of the closed loop (automatic differentiation
+  /// of the right-hand side, core/model/scalar.hpp) instead of the constant trim Jacobian.
+  bool exact_jacobian = false;
   void Validate() const;
+};
+
+/// Forward sensitivity analysis of a nonlinear simulation (CVODES): the derivatives of the
+/// trajectory along design directions, dS/dt = (df/dx) S + df/dp with both terms exact (the
+/// right-hand side differentiated by jets seeded with S's rows and the design's directions).
+struct SensitivityRequest {
+  DesignParametersT<DesignJet> design;   ///< the model's design parameters, seeded per direction
+  TrimReferenceT<DesignJet> reference;   ///< the FCS's trim reference and its sensitivities
+  /// d x(0) / d direction: the trim state's sensitivities (the run starts at trim).
+  Eigen::Matrix<double, kNumStates, kDesignDirections> initial =
+      Eigen::Matrix<double, kNumStates, kDesignDirections>::Zero();
+  /// The directions integrated (0..kDesignDirections-1), in the order of the results' columns.
+  std::vector<int> directions;
+  /// Typical magnitude of each integrated direction's parameter (e.g. |X_i|): the absolute
+  /// tolerance of a sensitivity is its state's divided by it, so that X_i dx/dX_i is controlled
+  /// like x. Empty: 1.
+  std::vector<double> direction_scales;
+  /// Sensitivities in CVODES's error test. Off (the default), the steps are the state's alone, so
+  /// that the trajectory does not depend on which directions are integrated with it (runs over
+  /// groups of directions share it), at no loss of accuracy on this model (README "Exact
+  /// gradients": against Richardson-extrapolated differences at tight tolerances, 1e-7 relative).
+  bool error_control = false;
 };
 
 enum class SimulationStatus { kOk, kIntegratorFailure, kCancelled, kInvalidInput };
@@ -62,8 +88,12 @@ struct SimulationResult {
       outputs;  ///< samples x outputs (linear: y = Cx + Du; nonlinear: the 4 controls, rad)
   Eigen::MatrixXd inputs;              ///< samples x inputs (nonlinear: the 4 pilot inputs)
   std::vector<SignalExtrema> extrema;  ///< one per SimulationOptions::watch entry, when ok
+  /// Sensitivity runs only, per sample: d states / d direction (states x directions) and d outputs
+  /// / d direction (the 4 controls x directions).
+  std::vector<Eigen::MatrixXd> state_sensitivities, output_sensitivities;
   long steps = 0;
   long rhs_evaluations = 0;
+  long sensitivity_rhs_evaluations = 0;
   bool ok() const { return status == SimulationStatus::kOk; }
   /// Column of states/outputs as std::vector.
   std::vector<double> StateColumn(int state) const;
@@ -72,10 +102,19 @@ struct SimulationResult {
 
 /// Nonlinear closed-loop simulation from trim. `inputs` are summed. If `trim_jacobian` is non-null
 /// and options.use_trim_jacobian, it is the 34x34 closed-loop A used as CVODE's Newton matrix.
+/// With `sensitivities`, the run also integrates the forward sensitivities (SimulationResult's
+/// *_sensitivities, and every extremum's value_sensitivity).
 SimulationResult SimulateNonlinear(const ModelParameters& m, const TrimResult& trim,
                                    const std::vector<StepInput>& inputs,
                                    const SimulationOptions& options,
-                                   const Eigen::MatrixXd* trim_jacobian = nullptr);
+                                   const Eigen::MatrixXd* trim_jacobian = nullptr,
+                                   const SensitivityRequest* sensitivities = nullptr);
+
+/// The exact closed-loop Jacobian df/dx (34 x 34) at (x, t) of a simulation from `trim` (automatic
+/// differentiation), as CVODE uses it with SimulationOptions::exact_jacobian.
+Eigen::MatrixXd ClosedLoopJacobian(const ModelParameters& m, const TrimReference& ref,
+                                   const StateVector& x, const PilotInputs& pilot,
+                                   double azimuth_rad);
 
 /// Linear simulation x' = Ax + Bu from x(0) = x0 (zero if empty); uses the exact A as the Jacobian.
 SimulationResult SimulateLinear(const LinearModel& model, const std::vector<StepInput>& inputs,

@@ -23,13 +23,15 @@ constexpr std::array<int, kN> kResidualStates = {
     kBeta0Dot,  kBeta1cDot, kBeta1sDot, kBeta2Dot, kZeta0Dot, kZeta1cDot,
     kZeta1sDot, kZeta2Dot,  kLambda0,   kLambda1c, kLambda1s};
 
-struct Unpacked {
-  StateVector x;
-  Controls c;
+template <class S>
+struct UnpackedT {
+  StateVectorT<S> x;
+  ControlsT<S> c;
 };
 
-Unpacked Unpack(const Vec& y, double heading) {
-  Unpacked u;
+template <class S>
+UnpackedT<S> Unpack(const Eigen::Matrix<S, kN, 1>& y, double heading) {
+  UnpackedT<S> u;
   u.x.setZero();
   u.c.theta0 = y[0];
   u.c.theta1c = y[1];
@@ -44,6 +46,21 @@ Unpacked Unpack(const Vec& y, double heading) {
   return u;
 }
 
+// The inverse of Unpack: the trim unknowns of a trim result.
+Vec Pack(const TrimResult& trim) {
+  Vec y;
+  y[0] = trim.controls.theta0;
+  y[1] = trim.controls.theta1c;
+  y[2] = trim.controls.theta1s;
+  y[3] = trim.controls.theta_tr;
+  y[4] = trim.state[kPhi];
+  y[5] = trim.state[kTheta];
+  for (std::size_t i = 0; i < kRotorUnknownStates.size(); ++i)
+    y[6 + static_cast<int>(i)] = trim.state[kRotorUnknownStates[i]];
+  y[16] = trim.state[kLambda1s];
+  return y;
+}
+
 Vec Scales(const ModelParameters& m) {
   Vec s;
   const double g = m.gravity, om2 = m.omega_rad_s * m.omega_rad_s;
@@ -56,7 +73,7 @@ Vec Scales(const ModelParameters& m) {
 
 Vec Residual(const ModelParameters& m, const Vec& y, double heading, int samples,
              const Vec& scales) {
-  const Unpacked u = Unpack(y, heading);
+  const UnpackedT<double> u = Unpack<double>(y, heading);
   const StateVector f = AveragedAirframeDerivatives(m, u.x, u.c, samples);
   Vec r;
   for (int i = 0; i < kN; ++i) r[i] = f[kResidualStates[static_cast<std::size_t>(i)]] / scales[i];
@@ -189,7 +206,7 @@ TrimResult Trim(const ModelParameters& m, const FlightCondition& condition,
     }
   }
 
-  const Unpacked u = Unpack(y, heading);
+  const UnpackedT<double> u = Unpack<double>(y, heading);
   result.state = u.x;
   result.controls = u.c;
   result.normalized_residual = norm;
@@ -201,6 +218,99 @@ TrimResult Trim(const ModelParameters& m, const FlightCondition& condition,
   result.thrust_coefficient = diag.thrust_coefficient;
   result.tail_rotor_thrust_N = diag.tail_rotor_thrust_N;
   return result;
+}
+
+namespace {
+
+// A design-direction jet as a wide jet whose derivatives start at `offset`.
+WideJet Widen(const DesignJet& a, int offset) {
+  WideJet w(a.value(), Eigen::Matrix<double, kWideDirections, 1>::Zero());
+  w.derivatives().segment<kDesignDirections>(offset) = a.derivatives();
+  return w;
+}
+
+}  // namespace
+
+TrimSensitivity TrimSensitivities(const ModelParameters& m, const DesignParametersT<DesignJet>& d,
+                                  const TrimResult& trim, const TrimOptions& options) {
+  static_assert(kN + kDesignDirections <= kWideDirections, "a wide jet holds y and the design");
+  options.Validate();
+  TrimSensitivity out;
+  out.state.setZero();
+  out.controls.setZero();
+  if (!trim.converged()) {
+    out.message = "the trim did not converge, so it has no sensitivities: " + trim.message;
+    return out;
+  }
+  const int samples =
+      options.azimuth_samples > 0 ? options.azimuth_samples : m.aircraft.azimuth_samples;
+  // One evaluation of the averaged model with jets seeded on the 17 unknowns (directions 0..16)
+  // and the design (directions 17..26) gives both Jacobians of the trim equations exactly.
+  const Vec y = Pack(trim);
+  Eigen::Matrix<WideJet, kN, 1> yj;
+  for (int i = 0; i < kN; ++i) yj[i] = WideJet(y[i], kWideDirections, i);
+  DesignParametersT<WideJet> dw;
+  dw.k_p = Widen(d.k_p, kN);
+  dw.k_phi = Widen(d.k_phi, kN);
+  dw.k_q = Widen(d.k_q, kN);
+  dw.k_theta = Widen(d.k_theta, kN);
+  dw.k_r = Widen(d.k_r, kN);
+  dw.k_psi = Widen(d.k_psi, kN);
+  dw.a1 = Widen(d.a1, kN);
+  dw.a2 = Widen(d.a2, kN);
+  dw.a3 = Widen(d.a3, kN);
+  dw.a4 = Widen(d.a4, kN);
+  dw.a_r = Widen(d.a_r, kN);
+  dw.k_beta = Widen(d.k_beta, kN);
+  dw.k_zeta = Widen(d.k_zeta, kN);
+  dw.coupling_r = Widen(d.coupling_r, kN);
+  const UnpackedT<WideJet> u = Unpack<WideJet>(yj, trim.state[kPsi]);
+  const StateVectorT<WideJet> f = AveragedAirframeDerivativesT<WideJet>(m, dw, u.x, u.c, samples);
+  const Vec scales = Scales(m);
+  Mat r_y;
+  Eigen::Matrix<double, kN, kDesignDirections> r_x;
+  for (int i = 0; i < kN; ++i) {
+    const auto& fi = f[kResidualStates[static_cast<std::size_t>(i)]].derivatives();
+    r_y.row(i) = fi.head<kN>().transpose() / scales[i];
+    r_x.row(i) = fi.segment<kDesignDirections>(kN).transpose() / scales[i];
+  }
+  const Eigen::FullPivLU<Mat> lu(r_y);
+  if (!lu.isInvertible()) {
+    out.message = "the trim Jacobian is singular, so the trim has no sensitivities.";
+    return out;
+  }
+  const Eigen::Matrix<double, kN, kDesignDirections> dy = -lu.solve(r_x);
+  out.controls = dy.topRows<kNumControls>();
+  out.state.row(kPhi) = dy.row(4);
+  out.state.row(kTheta) = dy.row(5);
+  for (std::size_t i = 0; i < kRotorUnknownStates.size(); ++i)
+    out.state.row(kRotorUnknownStates[i]) = dy.row(6 + static_cast<int>(i));
+  out.state.row(kLambda1s) = dy.row(16);
+  out.ok = dy.allFinite();
+  if (!out.ok) out.message = "the trim sensitivities are not finite.";
+  return out;
+}
+
+TrimReferenceT<DesignJet> TrimSensitivity::Reference(const TrimResult& trim) const {
+  const TrimReference ref = trim.Reference();
+  auto jet = [](double v, const auto& row) { return DesignJet(v, row.transpose()); };
+  TrimReferenceT<DesignJet> r;
+  r.controls.theta0 = jet(ref.controls.theta0, controls.row(0));
+  r.controls.theta1c = jet(ref.controls.theta1c, controls.row(1));
+  r.controls.theta1s = jet(ref.controls.theta1s, controls.row(2));
+  r.controls.theta_tr = jet(ref.controls.theta_tr, controls.row(3));
+  r.phi_rad = jet(ref.phi_rad, state.row(kPhi));
+  r.theta_rad = jet(ref.theta_rad, state.row(kTheta));
+  r.psi_rad = jet(ref.psi_rad, state.row(kPsi));
+  r.u_m_s = jet(ref.u_m_s, state.row(kU));
+  r.v_m_s = jet(ref.v_m_s, state.row(kV));
+  return r;
+}
+
+StateVectorT<DesignJet> TrimSensitivity::State(const TrimResult& trim) const {
+  StateVectorT<DesignJet> x;
+  for (int i = 0; i < kNumStates; ++i) x[i] = DesignJet(trim.state[i], state.row(i).transpose());
+  return x;
 }
 
 }  // namespace rotorhq

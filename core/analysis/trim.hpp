@@ -13,6 +13,7 @@
 #include "core/model/controls.hpp"
 #include "core/model/fcs.hpp"
 #include "core/model/model_parameters.hpp"
+#include "core/model/scalar.hpp"
 #include "core/model/state.hpp"
 
 namespace rotorhq {
@@ -61,5 +62,29 @@ TrimResult Trim(const ModelParameters& m, const FlightCondition& condition,
                 const TrimOptions& options = {});
 
 std::string_view ToString(TrimStatus status);
+
+/// Derivatives of a converged trim with respect to the design, by the implicit function theorem on
+/// the trim equations R(y, X) = 0 (the 17 unknowns y of Trim): dy/dX = -(dR/dy)^-1 dR/dX, with both
+/// Jacobians exact (automatic differentiation of the azimuth-averaged model, core/model/scalar.hpp)
+/// and one LU factorization for every direction.
+struct TrimSensitivity {
+  bool ok = false;
+  std::string message;  ///< why not, when !ok
+  /// d state / d direction (34 x 10; the states trim does not solve for have zero rows).
+  Eigen::Matrix<double, kNumStates, kDesignDirections> state;
+  /// d (theta0, theta1c, theta1s, theta_tr) / d direction.
+  Eigen::Matrix<double, kNumControls, kDesignDirections> controls;
+  /// The trim reference as jets: value the trim's, derivatives these sensitivities.
+  TrimReferenceT<DesignJet> Reference(const TrimResult& trim) const;
+  /// The trim state as jets.
+  StateVectorT<DesignJet> State(const TrimResult& trim) const;
+};
+
+/// The sensitivities of `trim` (converged, of model `m`) along the directions of `design`: each
+/// design parameter's jet derivatives say how it moves along each direction (e.g. unit vectors of
+/// the design variables, linked parameters moving together). `options` as given to Trim (its
+/// azimuth samples). A singular trim Jacobian is a failure with a message.
+TrimSensitivity TrimSensitivities(const ModelParameters& m, const DesignParametersT<DesignJet>& design,
+                                  const TrimResult& trim, const TrimOptions& options = {});
 
 }  // namespace rotorhq

@@ -21,6 +21,29 @@ DesignParameters ToDesignParameters(const Design& design) {
   return p;
 }
 
+DesignParametersT<DesignJet> SeededDesignParameters(const Design& design) {
+  static_assert(kDesignDirections == kNumDesignVariables, "one jet direction per design variable");
+  auto seed = [&design](int variable) {
+    return DesignJet(design[variable], kDesignDirections, variable);
+  };
+  DesignParametersT<DesignJet> p;
+  p.k_p = seed(kGainRoll);
+  p.k_phi = seed(kGainRoll);
+  p.k_q = seed(kGainPitchRate);
+  p.k_theta = seed(kGainPitchAttitude);
+  p.k_r = seed(kGainYaw);
+  p.k_psi = seed(kGainYaw);
+  p.a1 = seed(kRollPole);
+  p.a2 = seed(kRollPole);
+  p.a3 = seed(kPitchPole);
+  p.a4 = seed(kPitchPole);
+  p.a_r = seed(kYawPole);
+  p.k_beta = seed(kFlapStiffness);
+  p.k_zeta = seed(kLagStiffness);
+  p.coupling_r = seed(kCoupling);
+  return p;
+}
+
 ModelParameters BuildModelParameters(const Aircraft& aircraft, const Design& design) {
   ValidateAircraft(aircraft);
   ValidateDesignPhysics(design);

@@ -8,9 +8,11 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 
 #include "core/analysis/frequency_response.hpp"
 #include "core/analysis/linear_response.hpp"
+#include "core/model/parallel_for.hpp"
 #include "core/analysis/reduce.hpp"
 #include "core/design/design_model.hpp"
 
@@ -145,6 +147,36 @@ double PerturbationSet::LinearEffort(const LinearModel& cl) const {
     total += ControlEffort(r.time_s, r.outputs, problem_.settings.objective);
   }
   return total;
+}
+
+const ManeuverSensitivity& PerturbationSet::SensitivityRun(int input) {
+  auto& slot = sensitivity_runs_[input];
+  if (!slot) {
+    slot = std::make_unique<ManeuverSensitivity>(
+        SimulateManeuverSensitivity(problem_, baseline_, input, options_.skip));
+    worker_cpu_seconds_ += slot->worker_seconds;
+  }
+  return *slot;
+}
+
+void PerturbationSet::PrefetchSensitivityRuns(const std::vector<int>& inputs) {
+  std::vector<int> missing;
+  for (int input : inputs)
+    if (!sensitivity_runs_[input]) missing.push_back(input);
+  std::vector<std::unique_ptr<ManeuverSensitivity>> runs(missing.size());
+  std::vector<char> on_caller(missing.size(), 0);
+  const std::thread::id caller = std::this_thread::get_id();
+  const int n = static_cast<int>(missing.size());
+  ParallelFor(n, n, [&](int k) {
+    const auto kk = static_cast<std::size_t>(k);
+    runs[kk] = std::make_unique<ManeuverSensitivity>(
+        SimulateManeuverSensitivity(problem_, baseline_, missing[kk], options_.skip, 1));
+    on_caller[kk] = std::this_thread::get_id() == caller;
+  });
+  for (std::size_t k = 0; k < missing.size(); ++k) {
+    worker_cpu_seconds_ += on_caller[k] ? runs[k]->worker_seconds : runs[k]->seconds;
+    sensitivity_runs_[missing[k]] = std::move(runs[k]);
+  }
 }
 
 double PerturbationSet::BaselineLinearEffort() {
@@ -496,9 +528,7 @@ LowOrderAccuracy JudgeLowOrderAccuracy(const hq::ChartPoint& full, const LowOrde
 
 namespace {
 
-bool IsLowOrder(GradientMethod m) {
-  return m != GradientMethod::kFull && m != GradientMethod::kFullCentral;
-}
+bool IsLowOrder(GradientMethod m) { return !IsFullModelMethod(m); }
 
 // The variables a gradient differences (those not skipped): the total of its progress.
 int DifferencedVariables(const GradientOptions& o) {
@@ -510,6 +540,35 @@ int ForwardSign(const PerturbationSet& set, int i) {
   const auto& o = set.options();
   const double h = FiniteDifferenceStep(set.baseline().design, i, o);
   return set.baseline().design[i] + h > o.bounds.upper[static_cast<std::size_t>(i)] ? -1 : +1;
+}
+
+// The exact method: every component from one sensitivity run of the manoeuvre (its CPU time shared
+// equally among them), composed with the baseline geometry like the other methods.
+QuicknessGradient ExactQuicknessGradient(PerturbationSet& set, const QuicknessLeg& leg,
+                                         QuicknessGradient g) {
+  if (!ReportProgress(set.options().progress, 0, 1)) {
+    g.message = "cancelled";
+    return g;
+  }
+  const ManeuverSensitivity& run = set.SensitivityRun(leg.input);
+  const QuicknessSensitivity qd = QuicknessDerivatives(run);
+  if (!qd.ok) {
+    g.message = "exact gradient: " + qd.message;
+    return g;
+  }
+  const double share = run.seconds / std::max<std::size_t>(1, run.variables.size());
+  for (std::size_t c = 0; c < run.variables.size(); ++c) {
+    GradientComponent k;
+    k.variable = run.variables[c];
+    k.dx = qd.dx[static_cast<Eigen::Index>(c)];
+    k.dy = qd.dy[static_cast<Eigen::Index>(c)];
+    k.value = g.geometry.dg_dx * k.dx + g.geometry.dg_dy * k.dy;
+    k.method_seconds = share;
+    k.ok = true;
+    g.components.push_back(k);
+  }
+  g.ok = true;
+  return g;
 }
 
 }  // namespace
@@ -561,6 +620,8 @@ QuicknessGradient QuicknessConstraintGradient(PerturbationSet& set, std::string_
       return g;
     }
   }
+
+  if (method == GradientMethod::kExact) return ExactQuicknessGradient(set, leg, std::move(g));
 
   const int to_difference = DifferencedVariables(o);
   int differenced = 0;
@@ -819,10 +880,18 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
                                        GradientMethod pitch_method, EffortGradient effort) {
   const auto t0 = std::chrono::steady_clock::now();
   const double c0 = ThreadCpuSeconds();
+  const double w0 = set.WorkerCpuSeconds();
   ProblemGradient pg;
   const Evaluation& base = set.baseline();
   const ConstraintRegistry& registry = set.problem().constraints;
   pg.constraints.assign(registry.size(), {});
+  // The exact method's sensitivity runs (and the exact effort gradient's), both axes at once.
+  std::vector<int> exact_axes;
+  for (int input : {kLateral, kLongitudinal}) {
+    const GradientMethod method = input == kLongitudinal ? pitch_method : roll_method;
+    if (method == GradientMethod::kExact) exact_axes.push_back(input);
+  }
+  if (exact_axes.size() > 1) set.PrefetchSensitivityRuns(exact_axes);
   for (const ConstraintDefinition& d : registry) {
     if (d.gradient != ConstraintGradientPath::kQuickness || !IsOptimized(set.problem(), d))
       continue;
@@ -837,7 +906,7 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
     }
     pg.quickness.push_back(std::move(q));
   }
-  pg.quickness_cpu_seconds = ThreadCpuSeconds() - c0;
+  pg.quickness_cpu_seconds = ThreadCpuSeconds() - c0 + (set.WorkerCpuSeconds() - w0);
   for (const QuicknessGradient& q : pg.quickness) {
     if (!q.ok) {
       pg.message = fmt::format("{} gradient: {}", q.constraint, q.message);
@@ -846,15 +915,34 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
     auto& row = pg.constraints[registry.IndexOf(q.constraint)];
     for (const auto& c : q.components) row[static_cast<std::size_t>(c.variable)] = c.value;
   }
-  if (!AddFiniteDifferenceGradients(set, pg, true, effort == EffortGradient::kNonlinear, true,
-                                    true)) {
+  // With the exact method on both axes the nonlinear effort's gradient comes from the same
+  // sensitivity runs (no perturbed manoeuvre at all).
+  const bool exact_effort = effort == EffortGradient::kNonlinear &&
+                            roll_method == GradientMethod::kExact &&
+                            pitch_method == GradientMethod::kExact;
+  if (!AddFiniteDifferenceGradients(set, pg, !exact_effort, effort == EffortGradient::kNonlinear,
+                                    true, true)) {
     return pg;
+  }
+  if (exact_effort) {
+    for (int input : {kLateral, kLongitudinal}) {
+      const ManeuverSensitivity& run = set.SensitivityRun(input);
+      if (!run.ok) {
+        pg.message = "control effort gradient: " + run.message;
+        return pg;
+      }
+      const Eigen::RowVectorXd dj =
+          ControlEffortDerivative(run, base.trim, set.problem().settings.objective);
+      for (std::size_t c = 0; c < run.variables.size(); ++c)
+        pg.control_effort[static_cast<std::size_t>(run.variables[c])] +=
+            dj[static_cast<Eigen::Index>(c)];
+    }
   }
   pg.objective = PhaseObjectiveGradient(pg, base, ObjectivePhaseOf(base),
                                         set.problem().settings.constraints.objective_weight);
   pg.ok = true;
   pg.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  pg.cpu_seconds = ThreadCpuSeconds() - c0;
+  pg.cpu_seconds = ThreadCpuSeconds() - c0 + (set.WorkerCpuSeconds() - w0);
   return pg;
 }
 

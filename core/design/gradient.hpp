@@ -14,6 +14,8 @@
 ///    perturbed fits are warm-started from the baseline fit.
 ///  - ss4, ss10, ss14: the full linearized closed loop condensed onto the states of Eq. (11)
 ///    (Eqs. (8)-(9)), simulated and differenced the same way.
+///  - exact: no differences at all: the trim's and the manoeuvre's forward sensitivities
+///    (core/design/exact_gradient.hpp), one sensitivity simulation per manoeuvre for every variable.
 /// Other constraints (bandwidth, stability) and the objective are differenced from their own
 /// functions: the bandwidth and eigenvalue constraints need only the perturbed linearizations. The
 /// objective's gradient comes from the perturbed nonlinear simulations (EffortGradient::kNonlinear;
@@ -35,6 +37,7 @@
 
 #include "core/analysis/reduce.hpp"
 #include "core/analysis/transfer_function_fit.hpp"
+#include "core/design/exact_gradient.hpp"
 #include "core/design/gradient_method.hpp"
 #include "core/design/problem.hpp"
 #include "core/model/progress.hpp"
@@ -135,6 +138,16 @@ class PerturbationSet {
   /// Control effort of both manoeuvres simulated on a closed-loop linearization (exact first-order
   /// hold).
   double LinearEffort(const LinearModel& closed_loop) const;
+  /// The baseline manoeuvre of axis `input` with its forward sensitivities (GradientMethod::kExact;
+  /// flown on first use, along the variables the options do not skip).
+  const ManeuverSensitivity& SensitivityRun(int input);
+  /// Flies the sensitivity runs of several axes at once, one thread each (instead of one axis at a
+  /// time over two threads), so that SensitivityRun then finds them: the optimizer's gradient needs
+  /// both manoeuvres' runs.
+  void PrefetchSensitivityRuns(const std::vector<int>& inputs);
+  /// CPU time the sensitivity runs spent on threads other than the caller's (the caller's own is in
+  /// its ThreadCpuSeconds), for the cost accounting.
+  double WorkerCpuSeconds() const { return worker_cpu_seconds_; }
   const Problem& problem() const { return problem_; }
   const Evaluation& baseline() const { return baseline_; }
   const GradientOptions& options() const { return options_; }
@@ -146,6 +159,8 @@ class PerturbationSet {
   GradientOptions options_;
   std::map<std::pair<int, int>, std::unique_ptr<PerturbedDesign>> cache_;
   std::optional<double> baseline_linear_effort_;
+  std::map<int, std::unique_ptr<ManeuverSensitivity>> sensitivity_runs_;
+  double worker_cpu_seconds_ = 0;
 };
 
 /// Quality of a low-order fit behind one component.
@@ -313,7 +328,7 @@ struct ProblemGradient {
   /// gradient was used instead, with the reason.
   std::vector<GradientFallback> fallbacks;
   double seconds = 0;                ///< wall time
-  double cpu_seconds = 0;            ///< CPU time of the calling thread, all of the gradient
+  double cpu_seconds = 0;  ///< CPU time of the calling thread and the threads it started, all of it
   double quickness_cpu_seconds = 0;  ///< of which the two quickness gradients
   bool ok = false;
   std::string message;

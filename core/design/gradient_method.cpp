@@ -24,6 +24,7 @@ constexpr std::array<MethodNames, kNumGradientMethods> kMethods = {{
     {GradientMethod::kSs4, "ss4", "condensed 4-state model (p q phi theta), Eq. (9)"},
     {GradientMethod::kSs10, "ss10", "condensed 10-state model (+ six FCS states), Eq. (9)"},
     {GradientMethod::kSs14, "ss14", "condensed 14-state model of Eq. (11)"},
+    {GradientMethod::kExact, "exact", "full nonlinear model, forward sensitivities (CVODES)"},
 }};
 
 constexpr bool InEnumOrder() {
@@ -78,6 +79,11 @@ std::optional<EffortGradient> ParseEffortGradient(std::string_view name) {
 
 bool IsTransferFunctionFit(GradientMethod m) {
   return m == GradientMethod::kTf3 || m == GradientMethod::kTf21 || m == GradientMethod::kTf31;
+}
+
+bool IsFullModelMethod(GradientMethod m) {
+  return m == GradientMethod::kFull || m == GradientMethod::kFullCentral ||
+         m == GradientMethod::kExact;
 }
 
 }  // namespace rotorhq

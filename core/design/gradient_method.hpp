@@ -13,9 +13,11 @@ namespace rotorhq {
 /// How the gradient of a quickness constraint is computed (the paper's methods):
 /// full / full-central: finite differences of the full nonlinear trim + simulation (one-sided /
 /// central); tf3, tf21, tf31: low-order transfer-function fits of Eqs. (5)-(7); ss4, ss10, ss14:
-/// state-space condensation of Eqs. (8)-(9) keeping the state sets of Eq. (11).
-enum class GradientMethod { kFull, kFullCentral, kTf3, kTf21, kTf31, kSs4, kSs10, kSs14 };
-inline constexpr int kNumGradientMethods = 8;
+/// state-space condensation of Eqs. (8)-(9) keeping the state sets of Eq. (11); exact: forward
+/// sensitivities of the full nonlinear model (trim by the implicit function theorem, the manoeuvre
+/// by CVODES, the quickness terms at their extrema; core/design/exact_gradient.hpp).
+enum class GradientMethod { kFull, kFullCentral, kTf3, kTf21, kTf31, kSs4, kSs10, kSs14, kExact };
+inline constexpr int kNumGradientMethods = 9;
 
 /// "full", "full-central", "tf3", "tf21", "tf31", "ss4", "ss10", "ss14".
 std::string_view ToString(GradientMethod method);
@@ -24,6 +26,9 @@ std::optional<GradientMethod> ParseGradientMethod(std::string_view name);
 std::string_view Describe(GradientMethod method);
 /// True for the transfer-function fits (tf3, tf21, tf31), whose Eq. (7) weighting applies.
 bool IsTransferFunctionFit(GradientMethod method);
+/// True for the methods that differentiate the full nonlinear model itself (full, full-central,
+/// exact), false for the low-order ones.
+bool IsFullModelMethod(GradientMethod method);
 
 /// Where the gradient of the control effort J (the objective once feasible) comes from:
 /// nonlinear: finite differences of J from the perturbed nonlinear manoeuvres, the same J the

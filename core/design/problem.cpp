@@ -135,6 +135,10 @@ SimulationOptions ManeuverSimulationOptions(const ManeuverSettings& s) {
   so.duration_s = s.duration_s;
   so.sample_rate_hz = s.sample_rate_hz;
   so.relative_tolerance = s.relative_tolerance;
+  // The absolute tolerances follow the relative one (scale 1 at the default 1e-8), so that a tighter
+  // tolerance tightens both: with the absolute ones fixed, a finite difference of two runs is
+  // limited by them (about 3e-4 relative on the roll quickness gradient's k_p component).
+  so.absolute_tolerance_scale = s.relative_tolerance / 1e-8;
   return so;
 }
 
@@ -147,31 +151,41 @@ double ManeuverControlEffort(const SimulationResult& sim, const TrimResult& trim
   return ControlEffort(sim.time_s, swash, s);
 }
 
-double ControlEffort(const std::vector<double>& t, const Eigen::MatrixXd& u,
-                     const ObjectiveSettings& s) {
+template <class S>
+S ControlEffortT(const std::vector<double>& t, const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& u,
+                 const ObjectiveSettings& s) {
   const Eigen::Index n = u.rows();
-  if (n < 2 || static_cast<Eigen::Index>(t.size()) != n) return 0.0;
+  if (n < 2 || static_cast<Eigen::Index>(t.size()) != n) return S(0.0);
   const double tau2 = s.rate_time_constant_s * s.rate_time_constant_s;
   auto integrand = [&](Eigen::Index i) {
     const Eigen::Index a = std::max<Eigen::Index>(i - 1, 0),
                        b = std::min<Eigen::Index>(i + 1, n - 1);
     const double dt = t[static_cast<std::size_t>(b)] - t[static_cast<std::size_t>(a)];
-    double sum = 0.0;
+    S sum = S(0.0);
     for (Eigen::Index c = 0; c < u.cols(); ++c) {
-      const double d = u(i, c) * kRadToDeg;
-      const double r = (u(b, c) - u(a, c)) * kRadToDeg / dt;
+      const S d = u(i, c) * kRadToDeg;
+      const S r = (u(b, c) - u(a, c)) * kRadToDeg / dt;
       sum += d * d + tau2 * r * r;
     }
     return sum;
   };
-  double j = 0.0;
-  double prev = integrand(0);
+  S j = S(0.0);
+  S prev = integrand(0);
   for (Eigen::Index i = 1; i < n; ++i) {
-    const double cur = integrand(i);
+    const S cur = integrand(i);
     j += 0.5 * (prev + cur) * (t[static_cast<std::size_t>(i)] - t[static_cast<std::size_t>(i - 1)]);
     prev = cur;
   }
   return j;
+}
+
+template DesignJet ControlEffortT(const std::vector<double>&,
+                                  const Eigen::Matrix<DesignJet, Eigen::Dynamic, Eigen::Dynamic>&,
+                                  const ObjectiveSettings&);
+
+double ControlEffort(const std::vector<double>& t, const Eigen::MatrixXd& u,
+                     const ObjectiveSettings& s) {
+  return ControlEffortT<double>(t, u, s);
 }
 
 ChartEvaluation PlaceOnChart(const hq::Chart& chart, hq::ChartPoint point) {

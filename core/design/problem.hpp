@@ -228,6 +228,11 @@ Evaluation Evaluate(const Problem& problem, const Design& design,
 /// s).
 double ControlEffort(const std::vector<double>& t_s, const Eigen::MatrixXd& controls_rad,
                      const ObjectiveSettings& settings);
+/// The same for any scalar type of core/model/scalar.hpp (with jets: its exact derivatives).
+template <class S>
+S ControlEffortT(const std::vector<double>& t_s,
+                 const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& controls_rad,
+                 const ObjectiveSettings& settings);
 
 /// Chart point and geometry of `point` on `chart` (Level, signed distance to the Level 1 boundary).
 ChartEvaluation PlaceOnChart(const hq::Chart& chart, hq::ChartPoint point);

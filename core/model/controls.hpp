@@ -9,12 +9,15 @@ namespace rotorhq {
 /// sin(psi) (theta0 is the collective at 0.75 R). Positive theta1c rolls the aircraft left,
 /// positive theta1s pitches it nose up, positive tail-rotor collective yaws it nose left
 /// (counter-clockwise main rotor seen from above, tail-rotor thrust to starboard).
-struct Controls {
-  double theta0 = 0.0;
-  double theta1c = 0.0;
-  double theta1s = 0.0;
-  double theta_tr = 0.0;
+/// S is the scalar type (double, or a jet of core/model/scalar.hpp).
+template <class S = double>
+struct ControlsT {
+  S theta0 = S(0.0);
+  S theta1c = S(0.0);
+  S theta1s = S(0.0);
+  S theta_tr = S(0.0);
 };
+using Controls = ControlsT<double>;
 
 inline constexpr int kNumControls = 4;
 

@@ -20,24 +20,49 @@
 
 #include "core/model/controls.hpp"
 #include "core/model/model_parameters.hpp"
+#include "core/model/scalar.hpp"
 #include "core/model/state.hpp"
 
 namespace rotorhq {
 
-/// The trim point the FCS acts about: trim controls and attitudes.
-struct TrimReference {
-  Controls controls;
-  double phi_rad = 0, theta_rad = 0, psi_rad = 0;
-  double u_m_s = 0,
-         v_m_s = 0;  ///< trim body velocities (the velocity compensation acts on changes)
+/// The trim point the FCS acts about: trim controls and attitudes (S: the scalar type, whose
+/// derivatives are the trim's sensitivities when the design is differentiated).
+template <class S = double>
+struct TrimReferenceT {
+  ControlsT<S> controls;
+  S phi_rad = S(0), theta_rad = S(0), psi_rad = S(0);
+  S u_m_s = S(0),
+    v_m_s = S(0);  ///< trim body velocities (the velocity compensation acts on changes)
 };
+using TrimReference = TrimReferenceT<double>;
+/// The reference as another scalar type, with no derivatives (constants).
+template <class S>
+TrimReferenceT<S> CastReference(const TrimReference& r) {
+  TrimReferenceT<S> c;
+  c.controls = {S(r.controls.theta0), S(r.controls.theta1c), S(r.controls.theta1s),
+                S(r.controls.theta_tr)};
+  c.phi_rad = S(r.phi_rad);
+  c.theta_rad = S(r.theta_rad);
+  c.psi_rad = S(r.psi_rad);
+  c.u_m_s = S(r.u_m_s);
+  c.v_m_s = S(r.v_m_s);
+  return c;
+}
 
-struct FcsOutput {
-  Controls controls;                              ///< swashplate and tail-rotor commands, rad
-  std::array<double, kNumFcsStates> state_dot{};  ///< derivatives of x_c(1..6)
+template <class S = double>
+struct FcsOutputT {
+  ControlsT<S> controls;                     ///< swashplate and tail-rotor commands, rad
+  std::array<S, kNumFcsStates> state_dot{};  ///< derivatives of x_c(1..6)
 };
+using FcsOutput = FcsOutputT<double>;
 
 FcsOutput EvaluateFcs(const ModelParameters& m, const TrimReference& ref, const StateVector& x,
                       const PilotInputs& pilot);
+/// The same for any scalar type, with the design's gains and poles `d` (the double overload reads
+/// m.design).
+template <class S>
+FcsOutputT<S> EvaluateFcsT(const ModelParameters& m, const DesignParametersT<S>& d,
+                           const TrimReferenceT<S>& ref, const StateVectorT<S>& x,
+                           const PilotInputs& pilot);
 
 }  // namespace rotorhq

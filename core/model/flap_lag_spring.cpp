@@ -5,16 +5,34 @@
 
 namespace rotorhq {
 
-Eigen::Matrix2d FlapLagStiffness(double k_beta, double k_zeta, double coupling_r,
-                                 double theta_root_rad) {
-  assert(k_beta > 0.0 && k_zeta > 0.0);
-  const double c = std::cos(theta_root_rad);
-  const double s = std::sin(theta_root_rad);
-  Eigen::Matrix2d p;
+template <class S>
+Eigen::Matrix<S, 2, 2> FlapLagStiffnessT(const S& k_beta, const S& k_zeta, const S& coupling_r,
+                                         const S& theta_root_rad) {
+  using std::cos;
+  using std::sin;
+  assert(ValueOf(k_beta) > 0.0 && ValueOf(k_zeta) > 0.0);
+  const S c = cos(theta_root_rad);
+  const S s = sin(theta_root_rad);
+  Eigen::Matrix<S, 2, 2> p;
   p << c, s, s, -c;
-  const Eigen::Matrix2d soft = Eigen::Vector2d(1.0 / k_beta, 1.0 / k_zeta).asDiagonal();
-  const Eigen::Matrix2d compliance = (1.0 - coupling_r) * soft + coupling_r * (p * soft * p);
+  Eigen::Matrix<S, 2, 2> soft = Eigen::Matrix<S, 2, 2>::Zero();
+  soft(0, 0) = S(1.0 / k_beta);
+  soft(1, 1) = S(1.0 / k_zeta);
+  const Eigen::Matrix<S, 2, 2> compliance =
+      S(1.0 - coupling_r) * soft + coupling_r * (p * soft * p).eval();
   return compliance.inverse();
 }
+
+Eigen::Matrix2d FlapLagStiffness(double k_beta, double k_zeta, double coupling_r,
+                                 double theta_root_rad) {
+  return FlapLagStiffnessT<double>(k_beta, k_zeta, coupling_r, theta_root_rad);
+}
+
+template Eigen::Matrix<double, 2, 2> FlapLagStiffnessT(const double&, const double&,
+                                                       const double&, const double&);
+template Eigen::Matrix<DesignJet, 2, 2> FlapLagStiffnessT(const DesignJet&, const DesignJet&,
+                                                          const DesignJet&, const DesignJet&);
+template Eigen::Matrix<WideJet, 2, 2> FlapLagStiffnessT(const WideJet&, const WideJet&,
+                                                        const WideJet&, const WideJet&);
 
 }  // namespace rotorhq

@@ -4,6 +4,8 @@
 
 #include <Eigen/Dense>
 
+#include "core/model/scalar.hpp"
+
 namespace rotorhq {
 
 /// Root-spring stiffness matrix, N·m/rad, acting on (beta, zeta) with beta positive up and zeta
@@ -17,5 +19,9 @@ namespace rotorhq {
 /// Preconditions: k > 0, 0<=R<=1.
 Eigen::Matrix2d FlapLagStiffness(double k_beta, double k_zeta, double coupling_r,
                                  double theta_root_rad);
+/// The same for any scalar type of core/model/scalar.hpp (instantiated for double and the jets).
+template <class S>
+Eigen::Matrix<S, 2, 2> FlapLagStiffnessT(const S& k_beta, const S& k_zeta, const S& coupling_r,
+                                         const S& theta_root_rad);
 
 }  // namespace rotorhq

@@ -8,6 +8,7 @@
 #include "core/model/controls.hpp"
 #include "core/model/fcs.hpp"
 #include "core/model/model_parameters.hpp"
+#include "core/model/scalar.hpp"
 #include "core/model/state.hpp"
 
 namespace rotorhq {
@@ -33,10 +34,26 @@ StateVector ClosedLoopDerivatives(const ModelParameters& m, const TrimReference&
                                   const StateVector& x, const PilotInputs& pilot,
                                   double azimuth_rad, AirframeDiagnostics* diagnostics = nullptr);
 
+/// The same right-hand sides for any scalar type S of core/model/scalar.hpp, with the design's
+/// parameters `d` and the trim reference as S (the double overloads above read m.design): with
+/// jets, the derivatives of x' with respect to whatever the inputs were seeded with, exact.
+/// Diagnostics are the double overloads' only.
+template <class S>
+StateVectorT<S> AirframeDerivativesT(const ModelParameters& m, const DesignParametersT<S>& d,
+                                     const StateVectorT<S>& x, const ControlsT<S>& controls,
+                                     double azimuth_rad, AirframeDiagnostics* diagnostics = nullptr);
+template <class S>
+StateVectorT<S> ClosedLoopDerivativesT(const ModelParameters& m, const DesignParametersT<S>& d,
+                                       const TrimReferenceT<S>& ref, const StateVectorT<S>& x,
+                                       const PilotInputs& pilot, double azimuth_rad,
+                                       AirframeDiagnostics* diagnostics = nullptr);
+
 /// Individual-blade flap and lag angles and rates of blade k from the multiblade states (N = 4).
-struct BladeCoordinates {
-  double beta, beta_dot, zeta, zeta_dot;
+template <class S = double>
+struct BladeCoordinatesT {
+  S beta, beta_dot, zeta, zeta_dot;
 };
+using BladeCoordinates = BladeCoordinatesT<double>;
 BladeCoordinates BladeFromMultiblade(const StateVector& x, int k, double azimuth_rad,
                                      double omega_rad_s);
 

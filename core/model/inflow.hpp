@@ -7,22 +7,31 @@
 /// likewise C_c with cos(psi), so a lift excess on the psi = 90 deg side raises lambda1s (steady
 /// hover: lambda1s = C_s / lambda0, the differential-momentum result).
 
+#include "core/model/scalar.hpp"
+
 namespace rotorhq {
 
-struct InflowInputs {
-  double lambda0 = 0, lambda1c = 0, lambda1s = 0;
-  double thrust_coefficient = 0;      ///< C_T (aerodynamic)
-  double sin_moment_coefficient = 0;  ///< C_s
-  double cos_moment_coefficient = 0;  ///< C_c
-  double climb_inflow = 0;            ///< lambda_c = hub velocity up the shaft / (Omega R)
-  double advance_ratio = 0;           ///< mu = in-plane hub speed / (Omega R)
+/// S is the scalar type (core/model/scalar.hpp); omega is a constant of the model.
+template <class S = double>
+struct InflowInputsT {
+  S lambda0 = S(0), lambda1c = S(0), lambda1s = S(0);
+  S thrust_coefficient = S(0);      ///< C_T (aerodynamic)
+  S sin_moment_coefficient = S(0);  ///< C_s
+  S cos_moment_coefficient = S(0);  ///< C_c
+  S climb_inflow = S(0);            ///< lambda_c = hub velocity up the shaft / (Omega R)
+  S advance_ratio = S(0);           ///< mu = in-plane hub speed / (Omega R)
   double omega_rad_s = 0;
 };
+using InflowInputs = InflowInputsT<double>;
 
-struct InflowDerivatives {
-  double lambda0_dot = 0, lambda1c_dot = 0, lambda1s_dot = 0;  ///< 1/s
+template <class S = double>
+struct InflowDerivativesT {
+  S lambda0_dot = S(0), lambda1c_dot = S(0), lambda1s_dot = S(0);  ///< 1/s
 };
+using InflowDerivatives = InflowDerivativesT<double>;
 
 InflowDerivatives PittPetersDerivatives(const InflowInputs& in);
+template <class S>
+InflowDerivativesT<S> PittPetersDerivativesT(const InflowInputsT<S>& in);
 
 }  // namespace rotorhq

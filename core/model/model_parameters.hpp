@@ -13,20 +13,28 @@ namespace rotorhq {
 /// The design-variable values the model reads (SI units), as the design layer hands them over
 /// (core/design/design_model.hpp maps a Design onto them; linked variables appear under both
 /// names).
-struct DesignParameters {
-  double k_p = 0;         ///< roll rate feedback gain, rad/(rad/s)
-  double k_phi = 0;       ///< roll attitude feedback gain, rad/rad
-  double k_q = 0;         ///< pitch rate feedback gain, rad/(rad/s)
-  double k_theta = 0;     ///< pitch attitude feedback gain, rad/rad
-  double k_r = 0;         ///< yaw rate feedback gain, rad/(rad/s)
-  double k_psi = 0;       ///< heading feedback gain, rad/rad
-  double a1 = 0, a2 = 0;  ///< roll command-model poles, rad/s
-  double a3 = 0, a4 = 0;  ///< pitch command-model poles, rad/s
-  double a_r = 0;         ///< yaw-rate command-model pole, rad/s
-  double k_beta = 0;      ///< flap root spring, N·m/rad
-  double k_zeta = 0;      ///< lag root spring, N·m/rad
-  double coupling_r = 0;  ///< Ormiston-Hodges flap-lag structural coupling R, -
+template <class S = double>
+struct DesignParametersT {
+  S k_p = S(0);         ///< roll rate feedback gain, rad/(rad/s)
+  S k_phi = S(0);       ///< roll attitude feedback gain, rad/rad
+  S k_q = S(0);         ///< pitch rate feedback gain, rad/(rad/s)
+  S k_theta = S(0);     ///< pitch attitude feedback gain, rad/rad
+  S k_r = S(0);         ///< yaw rate feedback gain, rad/(rad/s)
+  S k_psi = S(0);       ///< heading feedback gain, rad/rad
+  S a1 = S(0), a2 = S(0);  ///< roll command-model poles, rad/s
+  S a3 = S(0), a4 = S(0);  ///< pitch command-model poles, rad/s
+  S a_r = S(0);         ///< yaw-rate command-model pole, rad/s
+  S k_beta = S(0);      ///< flap root spring, N·m/rad
+  S k_zeta = S(0);      ///< lag root spring, N·m/rad
+  S coupling_r = S(0);  ///< Ormiston-Hodges flap-lag structural coupling R, -
 };
+using DesignParameters = DesignParametersT<double>;
+/// The design parameters as another scalar type, with no derivatives (constants).
+template <class S>
+DesignParametersT<S> CastDesign(const DesignParameters& d) {
+  return {S(d.k_p), S(d.k_phi), S(d.k_q),  S(d.k_theta), S(d.k_r),    S(d.k_psi),     S(d.a1),
+          S(d.a2),  S(d.a3),    S(d.a4),   S(d.a_r),     S(d.k_beta), S(d.k_zeta), S(d.coupling_r)};
+}
 
 struct ModelParameters {
   Aircraft aircraft;
@@ -82,5 +90,26 @@ ModelParameters BuildModelParameters(const Aircraft& aircraft, const DesignParam
 /// damping.
 double NominalFlapFrequency(const ModelParameters& m);
 double NominalLagFrequency(const ModelParameters& m);
+
+/// The structural flap and lag dampers, N·m·s/rad: 2 zeta I_b nu Omega with the nominal rotating
+/// frequencies above, which depend on the root springs (so the dampers are functions of the design
+/// variables k_beta and k_zeta, differentiated through S).
+template <class S>
+S FlapDamping(const ModelParameters& m, const S& k_beta) {
+  using std::sqrt;
+  const double om2 = m.omega_rad_s * m.omega_rad_s;
+  const S nu = sqrt((k_beta + om2 * (m.blade_inertia_kg_m2 +
+                                     m.hinge_offset_m * m.blade_first_moment_kg_m)) /
+                    m.blade_inertia_kg_m2);
+  return S(2.0 * m.aircraft.rotor.flap_structural_damping_ratio * m.blade_inertia_kg_m2 * nu);
+}
+template <class S>
+S LagDamping(const ModelParameters& m, const S& k_zeta) {
+  using std::sqrt;
+  const double om2 = m.omega_rad_s * m.omega_rad_s;
+  const S nu = sqrt((k_zeta + om2 * m.hinge_offset_m * m.blade_first_moment_kg_m) /
+                    m.blade_inertia_kg_m2);
+  return S(2.0 * m.aircraft.rotor.lag_structural_damping_ratio * m.blade_inertia_kg_m2 * nu);
+}
 
 }  // namespace rotorhq

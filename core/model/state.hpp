@@ -70,6 +70,9 @@ struct StateInfo {
 };
 
 using StateVector = Eigen::Matrix<double, kNumStates, 1>;
+/// The state vector of another scalar type (core/model/scalar.hpp).
+template <class S>
+using StateVectorT = Eigen::Matrix<S, kNumStates, 1>;
 
 /// The table, indexed by StateIndex.
 const std::array<StateInfo, kNumStates>& StateTable();

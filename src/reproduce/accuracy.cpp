@@ -8,9 +8,7 @@
 namespace rotorhq::cli::reproduce {
 namespace {
 
-bool IsFull(GradientMethod m) {
-  return m == GradientMethod::kFull || m == GradientMethod::kFullCentral;
-}
+bool IsFull(GradientMethod m) { return IsFullModelMethod(m); }
 
 std::string GuardText(const QuicknessGradient& g) {
   if (g.ok) return "ok";

@@ -31,12 +31,13 @@ inline constexpr std::array<std::string_view, 9> kNames = {
 inline constexpr std::array<std::string_view, 8> kAllOrder = {"table1", "fig3", "table2", "fig4",
                                                               "fig5",   "fig6", "fig2",   "taylor"};
 
-inline constexpr std::array<GradientMethod, 8> kAllMethods = {
+inline constexpr std::array<GradientMethod, 9> kAllMethods = {
     GradientMethod::kFull, GradientMethod::kFullCentral, GradientMethod::kTf3,
     GradientMethod::kTf21, GradientMethod::kTf31,        GradientMethod::kSs4,
-    GradientMethod::kSs10, GradientMethod::kSs14};
-inline constexpr std::array<GradientMethod, 4> kTable2Methods = {
-    GradientMethod::kFull, GradientMethod::kTf3, GradientMethod::kTf21, GradientMethod::kTf31};
+    GradientMethod::kSs10, GradientMethod::kSs14,        GradientMethod::kExact};
+inline constexpr std::array<GradientMethod, 5> kTable2Methods = {
+    GradientMethod::kFull, GradientMethod::kTf3, GradientMethod::kTf21, GradientMethod::kTf31,
+    GradientMethod::kExact};
 inline constexpr std::array<GradientMethod, 6> kLowOrderMethods = {
     GradientMethod::kTf3, GradientMethod::kTf21, GradientMethod::kTf31,
     GradientMethod::kSs4, GradientMethod::kSs10, GradientMethod::kSs14};

@@ -32,9 +32,7 @@ const PaperTable1Row* PaperRow(GradientMethod m) {
   return paper;
 }
 
-bool IsLowOrder(GradientMethod m) {
-  return m != GradientMethod::kFull && m != GradientMethod::kFullCentral;
-}
+bool IsLowOrder(GradientMethod m) { return !IsFullModelMethod(m); }
 
 // The cost of one method: medians over the repeats (ms CPU).
 struct CostRow {

@@ -71,10 +71,8 @@ class LowOrderOverlay final : public ResponseOverlay {
     if (!ev.ok()) return std::nullopt;
     const GradientMethod roll_m = settings.roll_quickness_gradient,
                          pitch_m = settings.pitch_quickness_gradient;
-    const bool roll_full =
-        roll_m == GradientMethod::kFull || roll_m == GradientMethod::kFullCentral;
-    const bool pitch_full =
-        pitch_m == GradientMethod::kFull || pitch_m == GradientMethod::kFullCentral;
+    const bool roll_full = IsFullModelMethod(roll_m);
+    const bool pitch_full = IsFullModelMethod(pitch_m);
     std::optional<ModelResponses> linear;
     if (roll_full || pitch_full) linear = linearized_.Compute(problem, ev, settings);
     ModelResponses out;
@@ -88,7 +86,7 @@ class LowOrderOverlay final : public ResponseOverlay {
 
  private:
   static std::string LabelOf(GradientMethod m) {
-    if (m == GradientMethod::kFull || m == GradientMethod::kFullCentral) return "linear 34-state";
+    if (IsFullModelMethod(m)) return "linear 34-state";
     return IsTransferFunctionFit(m) ? fmt::format("{} fit", ToString(m))
                                     : fmt::format("{} condensed", ToString(m));
   }
