@@ -308,18 +308,92 @@ SimulationResult Drive(CvodeIntegrator::Rhs rhs, const Eigen::VectorXd& y0, cons
 
 namespace {
 
-// The state as design jets whose derivative along directions[c] is column c of S.
-StateVectorT<DesignJet> SeededState(const Eigen::Ref<const Eigen::VectorXd>& y,
-                                    const Eigen::Ref<const Eigen::MatrixXd>& S,
-                                    const std::vector<int>& directions) {
-  StateVectorT<DesignJet> x;
-  for (int k = 0; k < kNumStates; ++k) {
-    x[k] = DesignJet(y[k], Eigen::Matrix<double, kDesignDirections, 1>::Zero());
-    for (std::size_t c = 0; c < directions.size(); ++c)
-      x[k].derivatives()(directions[c]) = S(k, static_cast<Eigen::Index>(c));
-  }
-  return x;
+// The seeds of a sensitivity run as jets J whose derivative c is the request's direction
+// directions[c]: only the directions integrated are carried (a jet's cost grows with its width).
+template <class J>
+J Project(const DesignJet& a, const std::vector<int>& directions) {
+  J j(a.value(), J::DerType::Zero());
+  for (std::size_t c = 0; c < directions.size(); ++c)
+    j.derivatives()(static_cast<Eigen::Index>(c)) = a.derivatives()(directions[c]);
+  return j;
 }
+
+template <class J>
+struct JetSeeds {
+  DesignParametersT<J> design;
+  TrimReferenceT<J> reference;
+  JetSeeds(const SensitivityRequest& r) {
+    const auto& dirs = r.directions;
+    const auto& d = r.design;
+    design = {Project<J>(d.k_p, dirs),   Project<J>(d.k_phi, dirs),  Project<J>(d.k_q, dirs),
+              Project<J>(d.k_theta, dirs), Project<J>(d.k_r, dirs),  Project<J>(d.k_psi, dirs),
+              Project<J>(d.a1, dirs),    Project<J>(d.a2, dirs),     Project<J>(d.a3, dirs),
+              Project<J>(d.a4, dirs),    Project<J>(d.a_r, dirs),    Project<J>(d.k_beta, dirs),
+              Project<J>(d.k_zeta, dirs), Project<J>(d.coupling_r, dirs)};
+    const auto& q = r.reference;
+    reference.controls = {Project<J>(q.controls.theta0, dirs), Project<J>(q.controls.theta1c, dirs),
+                          Project<J>(q.controls.theta1s, dirs),
+                          Project<J>(q.controls.theta_tr, dirs)};
+    reference.phi_rad = Project<J>(q.phi_rad, dirs);
+    reference.theta_rad = Project<J>(q.theta_rad, dirs);
+    reference.psi_rad = Project<J>(q.psi_rad, dirs);
+    reference.u_m_s = Project<J>(q.u_m_s, dirs);
+    reference.v_m_s = Project<J>(q.v_m_s, dirs);
+  }
+  // The state as jets whose derivative c is column c of S.
+  static StateVectorT<J> State(const Eigen::Ref<const Eigen::VectorXd>& y,
+                               const Eigen::Ref<const Eigen::MatrixXd>& S) {
+    StateVectorT<J> x;
+    for (int k = 0; k < kNumStates; ++k) {
+      x[k] = J(y[k], J::DerType::Zero());
+      x[k].derivatives().head(S.cols()) = S.row(k).transpose();
+    }
+    return x;
+  }
+  // dS/dt = (df/dx) S + df/dp, every column at once.
+  void Rhs(const ModelParameters& m, const Eigen::Ref<const Eigen::VectorXd>& y,
+           const Eigen::Ref<const Eigen::MatrixXd>& S, const PilotInputs& pilot, double azimuth,
+           Eigen::Ref<Eigen::MatrixXd> Sdot) const {
+    const StateVectorT<J> f =
+        ClosedLoopDerivativesT<J>(m, design, reference, State(y, S), pilot, azimuth);
+    for (int k = 0; k < kNumStates; ++k) Sdot.row(k) = f[k].derivatives().head(S.cols()).transpose();
+  }
+  // d (theta0, theta1c, theta1s, theta_tr) / d p at (y, S).
+  Eigen::MatrixXd Controls(const ModelParameters& m, const Eigen::VectorXd& y,
+                           const Eigen::MatrixXd& S, const PilotInputs& pilot) const {
+    const FcsOutputT<J> f = EvaluateFcsT<J>(m, design, reference, State(y, S), pilot);
+    Eigen::MatrixXd du(kNumControls, S.cols());
+    du.row(0) = f.controls.theta0.derivatives().head(S.cols()).transpose();
+    du.row(1) = f.controls.theta1c.derivatives().head(S.cols()).transpose();
+    du.row(2) = f.controls.theta1s.derivatives().head(S.cols()).transpose();
+    du.row(3) = f.controls.theta_tr.derivatives().head(S.cols()).transpose();
+    return du;
+  }
+};
+
+// The seeds in the narrowest jet that holds the request's directions.
+struct SensitivitySeeds {
+  std::optional<JetSeeds<HalfJet>> half;
+  std::optional<JetSeeds<DesignJet>> full;
+  explicit SensitivitySeeds(const SensitivityRequest& r) {
+    if (r.directions.size() <= static_cast<std::size_t>(kHalfDirections))
+      half.emplace(r);
+    else
+      full.emplace(r);
+  }
+  void Rhs(const ModelParameters& m, const Eigen::Ref<const Eigen::VectorXd>& y,
+           const Eigen::Ref<const Eigen::MatrixXd>& S, const PilotInputs& pilot, double azimuth,
+           Eigen::Ref<Eigen::MatrixXd> Sdot) const {
+    if (half)
+      half->Rhs(m, y, S, pilot, azimuth, Sdot);
+    else
+      full->Rhs(m, y, S, pilot, azimuth, Sdot);
+  }
+  Eigen::MatrixXd Controls(const ModelParameters& m, const Eigen::VectorXd& y,
+                           const Eigen::MatrixXd& S, const PilotInputs& pilot) const {
+    return half ? half->Controls(m, y, S, pilot) : full->Controls(m, y, S, pilot);
+  }
+};
 
 }  // namespace
 
@@ -384,7 +458,15 @@ SimulationResult SimulateNonlinear(const ModelParameters& m, const TrimResult& t
     cv.constant_jacobian = *trim_jacobian;
   }
   std::optional<SensitivityHooks> hooks;
+  std::optional<SensitivitySeeds> seeds;
   if (sensitivities) {
+    if (sensitivities->directions.empty() ||
+        sensitivities->directions.size() > static_cast<std::size_t>(kDesignDirections)) {
+      SimulationResult bad;
+      bad.status = SimulationStatus::kInvalidInput;
+      bad.message = "a sensitivity run needs between 1 and 10 directions.";
+      return bad;
+    }
     const SensitivityRequest& req = *sensitivities;
     const auto ns = static_cast<Eigen::Index>(req.directions.size());
     hooks.emplace();
@@ -402,16 +484,12 @@ SimulationResult SimulateNonlinear(const ModelParameters& m, const TrimResult& t
                                : 1.0;
       hooks->absolute_tolerance.col(c) = cv.absolute_tolerance / scale;
     }
-    hooks->rhs = [&m, &req, &pilot_at, om, psi0](
+    seeds.emplace(req);
+    hooks->rhs = [&m, &seeds, &pilot_at, om, psi0](
                      double t, const Eigen::Ref<const Eigen::VectorXd>& y,
                      const Eigen::Ref<const Eigen::VectorXd>&,
                      const Eigen::Ref<const Eigen::MatrixXd>& S, Eigen::Ref<Eigen::MatrixXd> Sdot) {
-      const StateVectorT<DesignJet> f = ClosedLoopDerivativesT<DesignJet>(
-          m, req.design, req.reference, SeededState(y, S, req.directions), pilot_at(t),
-          psi0 + om * t);
-      for (int k = 0; k < kNumStates; ++k)
-        for (Eigen::Index c = 0; c < S.cols(); ++c)
-          Sdot(k, c) = f[k].derivatives()(req.directions[static_cast<std::size_t>(c)]);
+      seeds->Rhs(m, y, S, pilot_at(t), psi0 + om * t, Sdot);
       return 0;
     };
   }
@@ -432,20 +510,9 @@ SimulationResult SimulateNonlinear(const ModelParameters& m, const TrimResult& t
       res.outputs.row(i) << f.controls.theta0, f.controls.theta1c, f.controls.theta1s,
           f.controls.theta_tr;
       res.inputs.row(i) << p.lateral, p.longitudinal, p.collective, p.pedal;
-      if (S != nullptr && sensitivities) {
-        const SensitivityRequest& req = *sensitivities;
+      if (S != nullptr && seeds) {
         res.state_sensitivities.push_back(*S);
-        const FcsOutputT<DesignJet> fj = EvaluateFcsT<DesignJet>(
-            m, req.design, req.reference, SeededState(y, *S, req.directions), p);
-        Eigen::MatrixXd du(kNumControls, S->cols());
-        for (Eigen::Index c = 0; c < S->cols(); ++c) {
-          const int dir = req.directions[static_cast<std::size_t>(c)];
-          du(0, c) = fj.controls.theta0.derivatives()(dir);
-          du(1, c) = fj.controls.theta1c.derivatives()(dir);
-          du(2, c) = fj.controls.theta1s.derivatives()(dir);
-          du(3, c) = fj.controls.theta_tr.derivatives()(dir);
-        }
-        res.output_sensitivities.push_back(du);
+        res.output_sensitivities.push_back(seeds->Controls(m, y, *S, p));
       }
     };
     auto u_at = [&](double t) {

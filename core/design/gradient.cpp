@@ -942,7 +942,8 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
                                         set.problem().settings.constraints.objective_weight);
   pg.ok = true;
   pg.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  pg.cpu_seconds = ThreadCpuSeconds() - c0 + (set.WorkerCpuSeconds() - w0);
+  pg.worker_cpu_seconds = set.WorkerCpuSeconds() - w0;
+  pg.cpu_seconds = ThreadCpuSeconds() - c0 + pg.worker_cpu_seconds;
   return pg;
 }
 

@@ -330,6 +330,7 @@ struct ProblemGradient {
   double seconds = 0;                ///< wall time
   double cpu_seconds = 0;  ///< CPU time of the calling thread and the threads it started, all of it
   double quickness_cpu_seconds = 0;  ///< of which the two quickness gradients
+  double worker_cpu_seconds = 0;     ///< of cpu_seconds, on the threads it started
   bool ok = false;
   std::string message;
 };

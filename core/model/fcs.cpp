@@ -62,6 +62,9 @@ template FcsOutputT<DesignJet> EvaluateFcsT(const ModelParameters&,
                                             const DesignParametersT<DesignJet>&,
                                             const TrimReferenceT<DesignJet>&,
                                             const StateVectorT<DesignJet>&, const PilotInputs&);
+template FcsOutputT<HalfJet> EvaluateFcsT(const ModelParameters&, const DesignParametersT<HalfJet>&,
+                                          const TrimReferenceT<HalfJet>&,
+                                          const StateVectorT<HalfJet>&, const PilotInputs&);
 template FcsOutputT<WideJet> EvaluateFcsT(const ModelParameters&, const DesignParametersT<WideJet>&,
                                           const TrimReferenceT<WideJet>&,
                                           const StateVectorT<WideJet>&, const PilotInputs&);

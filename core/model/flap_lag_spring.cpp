@@ -32,6 +32,8 @@ template Eigen::Matrix<double, 2, 2> FlapLagStiffnessT(const double&, const doub
                                                        const double&, const double&);
 template Eigen::Matrix<DesignJet, 2, 2> FlapLagStiffnessT(const DesignJet&, const DesignJet&,
                                                           const DesignJet&, const DesignJet&);
+template Eigen::Matrix<HalfJet, 2, 2> FlapLagStiffnessT(const HalfJet&, const HalfJet&,
+                                                        const HalfJet&, const HalfJet&);
 template Eigen::Matrix<WideJet, 2, 2> FlapLagStiffnessT(const WideJet&, const WideJet&,
                                                         const WideJet&, const WideJet&);
 

@@ -263,6 +263,7 @@ StateVector ClosedLoopDerivatives(const ModelParameters& m, const TrimReference&
 ROTORHQ_INSTANTIATE_HELICOPTER(double)
 ROTORHQ_INSTANTIATE_HELICOPTER(DesignJet)
 ROTORHQ_INSTANTIATE_HELICOPTER(WideJet)
+ROTORHQ_INSTANTIATE_HELICOPTER(HalfJet)
 #undef ROTORHQ_INSTANTIATE_HELICOPTER
 
 }  // namespace rotorhq

@@ -30,5 +30,6 @@ InflowDerivatives PittPetersDerivatives(const InflowInputs& in) {
 template InflowDerivativesT<double> PittPetersDerivativesT(const InflowInputsT<double>&);
 template InflowDerivativesT<DesignJet> PittPetersDerivativesT(const InflowInputsT<DesignJet>&);
 template InflowDerivativesT<WideJet> PittPetersDerivativesT(const InflowInputsT<WideJet>&);
+template InflowDerivativesT<HalfJet> PittPetersDerivativesT(const InflowInputsT<HalfJet>&);
 
 }  // namespace rotorhq

@@ -201,6 +201,7 @@ BladeAerodynamics AddBladeTerms(const ModelParameters& m, const BladeInputs& in,
 ROTORHQ_INSTANTIATE_ROTOR(double)
 ROTORHQ_INSTANTIATE_ROTOR(DesignJet)
 ROTORHQ_INSTANTIATE_ROTOR(WideJet)
+ROTORHQ_INSTANTIATE_ROTOR(HalfJet)
 #undef ROTORHQ_INSTANTIATE_ROTOR
 
 }  // namespace rotorhq

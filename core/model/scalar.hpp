@@ -7,7 +7,7 @@
 /// instantiations in their .cpp files), so that the value computed with a Jet is bit-for-bit the
 /// double one and its derivatives are exact (no truncation error, unlike finite differences).
 ///  - Jet<kDesignDirections>: derivatives along the design variables (forward sensitivities,
-///    trim sensitivities' right-hand sides);
+///    trim sensitivities' right-hand sides), and Jet<kHalfDirections> for half of them;
 ///  - Jet<kWideDirections>: up to 44 directions at once: the 34 states and 10 design variables
 ///    (CVODE's exact Jacobian, the trim Jacobian, the tests against finite differences).
 
@@ -28,8 +28,12 @@ using Jet = Eigen::AutoDiffScalar<Eigen::Matrix<double, N, 1>>;
 inline constexpr int kDesignDirections = 10;
 /// Directions of a wide jet: enough for the 34 states and the 10 design variables together.
 inline constexpr int kWideDirections = 44;
+/// Directions of a half jet: half the design variables, for sensitivity runs split over two threads
+/// (a jet's cost grows with its width, so each thread differentiates only its own directions).
+inline constexpr int kHalfDirections = 5;
 using DesignJet = Jet<kDesignDirections>;
 using WideJet = Jet<kWideDirections>;
+using HalfJet = Jet<kHalfDirections>;
 
 template <class S>
 using Vector3T = Eigen::Matrix<S, 3, 1>;

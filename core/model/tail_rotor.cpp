@@ -63,6 +63,8 @@ template TailRotorOutputT<double> EvaluateTailRotorT(const ModelParameters&,
                                                      const TailRotorInputsT<double>&);
 template TailRotorOutputT<DesignJet> EvaluateTailRotorT(const ModelParameters&,
                                                         const TailRotorInputsT<DesignJet>&);
+template TailRotorOutputT<HalfJet> EvaluateTailRotorT(const ModelParameters&,
+                                                      const TailRotorInputsT<HalfJet>&);
 template TailRotorOutputT<WideJet> EvaluateTailRotorT(const ModelParameters&,
                                                       const TailRotorInputsT<WideJet>&);
 

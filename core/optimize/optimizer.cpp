@@ -326,6 +326,7 @@ bool Optimizer::ComputeGradient() {
   summary_.gradient_wall_s += gradient_->seconds;
   summary_.gradient_cpu_s += gradient_->cpu_seconds;
   summary_.quickness_gradient_cpu_s += gradient_->quickness_cpu_seconds;
+  summary_.gradient_worker_cpu_s += gradient_->worker_cpu_seconds;
   return gradient_->ok;
 }
 

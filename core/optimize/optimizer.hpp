@@ -93,11 +93,13 @@ struct OptimizerSummary {
   std::string soft_unmet;
   double wall_time_s = 0;
   /// Time spent in the gradients (ComputeProblemGradient), summed over the run: wall clock, CPU
-  /// time of the stepping thread, and the part of that CPU time spent in the two quickness
-  /// gradients.
+  /// time of the stepping thread and of the threads the gradients started (the exact method's
+  /// sensitivity runs), and the part of that CPU time spent in the two quickness gradients.
   double gradient_wall_s = 0;
   double gradient_cpu_s = 0;
   double quickness_gradient_cpu_s = 0;
+  /// Of gradient_cpu_s, the part on threads other than the stepping thread.
+  double gradient_worker_cpu_s = 0;
   /// e.g. "converged after 12 iterations: effort 18.86 -> 7.12 deg^2 s, feasible".
   std::string OneLine() const;
 };

@@ -62,7 +62,7 @@ struct OptimizationRun {
   GradientMethod method = GradientMethod::kFull;
   std::unique_ptr<Optimizer> optimizer;
   double wall_s = 0;  ///< spent constructing and stepping this run
-  double cpu_s = 0;   ///< CPU time of the thread(s) that stepped it
+  double cpu_s = 0;   ///< CPU time of the thread(s) that stepped it and of those they started
   int AcceptedIterations() const;
   std::vector<IterationRecord> Accepted() const;
 };
