@@ -72,8 +72,10 @@ void BM_RollStep6s(benchmark::State& state) {
 }
 BENCHMARK(BM_RollStep6s)->Unit(benchmark::kMillisecond);
 
-// The problem's roll manoeuvre (4 s, 200 Hz, relative tolerance 1e-8) without and with the exact
-// location of the quickness extrema by CVODE's root finding: the price of exact extrema.
+// The problem's roll manoeuvre (4 s, 200 Hz, relative tolerance 1e-8) without (0) and with (1) the
+// exact location of the quickness extrema by CVODE's root finding: the price of exact extrema; and
+// (2) with root finding and CVODE's Newton matrix from the exact Jacobian of the nonlinear model
+// (automatic differentiation) instead of the constant trim Jacobian.
 void BM_RollManeuver(benchmark::State& state) {
   const auto& s = S();
   SimulationOptions o;
@@ -83,29 +85,16 @@ void BM_RollManeuver(benchmark::State& state) {
   if (state.range(0)) {
     o.watch = {WatchedSignal::State(kPhi, kNumStates), WatchedSignal::State(kP, kNumStates)};
   }
-  state.SetLabel(state.range(0) ? "with root finding" : "samples only");
+  o.exact_jacobian = state.range(0) == 2;
+  state.SetLabel(state.range(0) == 2   ? "with root finding, exact Jacobian (AD)"
+                 : state.range(0) == 1 ? "with root finding"
+                                       : "samples only");
   const std::vector<StepInput> in = {{kLateral, 20.0 * std::numbers::pi / 180, 0.0, 0.2}};
   for (auto _ : state)
     benchmark::DoNotOptimize(SimulateNonlinear(s.m, s.trim, in, o, &s.lin.closed_loop.A));
 }
-BENCHMARK(BM_RollManeuver)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RollManeuver)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
-// The same manoeuvre (with root finding) with CVODE's Newton matrix from the constant trim
-// Jacobian (0) or the exact Jacobian of the nonlinear model by automatic differentiation (1).
-void BM_RollManeuverJacobian(benchmark::State& state) {
-  const auto& s = S();
-  SimulationOptions o;
-  o.duration_s = 4.0;
-  o.sample_rate_hz = 200.0;
-  o.relative_tolerance = 1e-8;
-  o.watch = {WatchedSignal::State(kPhi, kNumStates), WatchedSignal::State(kP, kNumStates)};
-  o.exact_jacobian = state.range(0) != 0;
-  state.SetLabel(o.exact_jacobian ? "exact Jacobian (AD)" : "constant trim Jacobian");
-  const std::vector<StepInput> in = {{kLateral, 20.0 * std::numbers::pi / 180, 0.0, 0.2}};
-  for (auto _ : state)
-    benchmark::DoNotOptimize(SimulateNonlinear(s.m, s.trim, in, o, &s.lin.closed_loop.A));
-}
-BENCHMARK(BM_RollManeuverJacobian)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The response-type check of one axis on the 34-state closed loop.
 void BM_AttitudeHold(benchmark::State& state) {

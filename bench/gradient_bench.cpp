@@ -2,6 +2,7 @@
 // per method (excluding the perturbed trim + linearization, which the paper assumes available), the
 // perturbed trim + linearization itself, and a whole 9-variable gradient per method.
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
 
 #include "core/design/design_model.hpp"
 #include "core/design/gradient.hpp"
@@ -78,23 +79,29 @@ void BM_PerturbedTrimAndLinearization(benchmark::State& state) {
 }
 BENCHMARK(BM_PerturbedTrimAndLinearization)->Unit(benchmark::kMillisecond);
 
-// A whole 9-variable gradient of the roll quickness constraint (perturbed trims and linearizations
-// included, since the set starts empty).
+// A whole 10-variable gradient of the roll quickness constraint (second argument 0), or every
+// gradient the optimizer needs, all constraints and the objective (1); perturbed trims and
+// linearizations included, since the set starts empty.
 void BM_WholeGradient(benchmark::State& state) {
   const auto& s = S();
   const auto method = static_cast<GradientMethod>(state.range(0));
-  state.SetLabel(std::string(ToString(method)));
+  const bool all = state.range(1) != 0;
+  state.SetLabel(fmt::format("{}{}", ToString(method), all ? ", all gradients" : ""));
   for (auto _ : state) {
     PerturbationSet set(s.problem, s.base, GradientOptions{});
-    benchmark::DoNotOptimize(QuicknessConstraintGradient(set, kRollQuickness, method));
+    if (all)
+      benchmark::DoNotOptimize(ComputeProblemGradient(set, method, method));
+    else
+      benchmark::DoNotOptimize(QuicknessConstraintGradient(set, kRollQuickness, method));
   }
 }
 BENCHMARK(BM_WholeGradient)
-    ->Arg(static_cast<int>(GradientMethod::kExact))
-    ->Arg(static_cast<int>(GradientMethod::kFull))
-    ->Arg(static_cast<int>(GradientMethod::kTf3))
-    ->Arg(static_cast<int>(GradientMethod::kTf31))
-    ->Arg(static_cast<int>(GradientMethod::kSs10))
+    ->ArgsProduct({{static_cast<int>(GradientMethod::kExact), static_cast<int>(GradientMethod::kFull),
+                    static_cast<int>(GradientMethod::kTf3)},
+                   {0, 1}})
+    ->Args({static_cast<int>(GradientMethod::kTf31), 0})
+    ->Args({static_cast<int>(GradientMethod::kSs10), 0})
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 
@@ -106,22 +113,6 @@ void BM_FullEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_FullEvaluation)->Unit(benchmark::kMillisecond)->Iterations(5);
 
-// Every gradient the optimizer needs (all constraints and the objective) by one method.
-void BM_ProblemGradient(benchmark::State& state) {
-  const auto& s = S();
-  const auto method = static_cast<GradientMethod>(state.range(0));
-  state.SetLabel(std::string(ToString(method)));
-  for (auto _ : state) {
-    PerturbationSet set(s.problem, s.base, GradientOptions{});
-    benchmark::DoNotOptimize(ComputeProblemGradient(set, method, method));
-  }
-}
-BENCHMARK(BM_ProblemGradient)
-    ->Arg(static_cast<int>(GradientMethod::kExact))
-    ->Arg(static_cast<int>(GradientMethod::kFull))
-    ->Arg(static_cast<int>(GradientMethod::kTf3))
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(3);
 
 }  // namespace
 }  // namespace rotorhq

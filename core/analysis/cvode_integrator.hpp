@@ -40,10 +40,9 @@ struct CvodeStats {
   long error_test_failures = 0;
   long nonlinear_convergence_failures = 0;
   /// Calls of the sensitivity right-hand side since the last (re)initialization
-  /// (CVodeGetSensNumRhsEvals); 0 without sensitivities.
-  long sensitivity_rhs_evaluations = 0;
-  /// Error test failures of the sensitivities (CVodeGetSensNumErrTestFails); 0 without them.
-  long sensitivity_error_test_failures = 0;
+  /// (CVodeGetSensNumRhsEvals) and the sensitivities' error test failures
+  /// (CVodeGetSensNumErrTestFails); 0 without sensitivities.
+  long sensitivity_rhs_evaluations = 0, sensitivity_error_test_failures = 0;
 };
 
 class CvodeIntegrator {

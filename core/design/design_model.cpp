@@ -2,46 +2,29 @@
 
 namespace rotorhq {
 
+namespace {
+
+// The model's parameters from one value per design variable, `value(X_i)`; linked variables are
+// copied under both names (the order of DesignParametersT's fields).
+template <class S, class Value>
+DesignParametersT<S> MapDesign(const Value& value) {
+  return {value(kGainRoll),  value(kGainRoll),       value(kGainPitchRate), value(kGainPitchAttitude),
+          value(kGainYaw),   value(kGainYaw),        value(kRollPole),      value(kRollPole),
+          value(kPitchPole), value(kPitchPole),      value(kYawPole),       value(kFlapStiffness),
+          value(kLagStiffness), value(kCoupling)};
+}
+
+}  // namespace
+
 DesignParameters ToDesignParameters(const Design& design) {
-  DesignParameters p;
-  p.k_p = design.k_p();
-  p.k_phi = design.k_phi();
-  p.k_q = design.k_q();
-  p.k_theta = design.k_theta();
-  p.k_r = design.k_r();
-  p.k_psi = design.k_psi();
-  p.a1 = design.a1();
-  p.a2 = design.a1();
-  p.a3 = design.a3();
-  p.a4 = design.a3();
-  p.a_r = design.a_r();
-  p.k_beta = design.k_beta();
-  p.k_zeta = design.k_zeta();
-  p.coupling_r = design.coupling_r();
-  return p;
+  return MapDesign<double>([&design](int variable) { return design[variable]; });
 }
 
 DesignParametersT<DesignJet> SeededDesignParameters(const Design& design) {
   static_assert(kDesignDirections == kNumDesignVariables, "one jet direction per design variable");
-  auto seed = [&design](int variable) {
+  return MapDesign<DesignJet>([&design](int variable) {
     return DesignJet(design[variable], kDesignDirections, variable);
-  };
-  DesignParametersT<DesignJet> p;
-  p.k_p = seed(kGainRoll);
-  p.k_phi = seed(kGainRoll);
-  p.k_q = seed(kGainPitchRate);
-  p.k_theta = seed(kGainPitchAttitude);
-  p.k_r = seed(kGainYaw);
-  p.k_psi = seed(kGainYaw);
-  p.a1 = seed(kRollPole);
-  p.a2 = seed(kRollPole);
-  p.a3 = seed(kPitchPole);
-  p.a4 = seed(kPitchPole);
-  p.a_r = seed(kYawPole);
-  p.k_beta = seed(kFlapStiffness);
-  p.k_zeta = seed(kLagStiffness);
-  p.coupling_r = seed(kCoupling);
-  return p;
+  });
 }
 
 ModelParameters BuildModelParameters(const Aircraft& aircraft, const Design& design) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include "core/design/design_model.hpp"
 #include "core/design/gradient.hpp"
@@ -219,6 +220,68 @@ Eigen::RowVectorXd ControlEffortDerivative(const ManeuverSensitivity& run, const
   }
   const DesignJet j = ControlEffortT<DesignJet>(sim.time_s, u, settings);
   return j.derivatives().head(nv).transpose();
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The exact method in the gradients' perturbation set
+
+const ManeuverSensitivity& PerturbationSet::SensitivityRun(int input) {
+  auto& slot = sensitivity_runs_[input];
+  if (!slot) {
+    slot = std::make_unique<ManeuverSensitivity>(
+        SimulateManeuverSensitivity(problem_, baseline_, input, options_.skip));
+    worker_cpu_seconds_ += slot->worker_seconds;
+  }
+  return *slot;
+}
+
+void PerturbationSet::PrefetchSensitivityRuns(const std::vector<int>& inputs) {
+  std::vector<int> missing;
+  for (int input : inputs)
+    if (!sensitivity_runs_[input]) missing.push_back(input);
+  std::vector<std::unique_ptr<ManeuverSensitivity>> runs(missing.size());
+  std::vector<char> on_caller(missing.size(), 0);
+  const std::thread::id caller = std::this_thread::get_id();
+  const int n = static_cast<int>(missing.size());
+  ParallelFor(n, n, [&](int k) {
+    const auto kk = static_cast<std::size_t>(k);
+    runs[kk] = std::make_unique<ManeuverSensitivity>(
+        SimulateManeuverSensitivity(problem_, baseline_, missing[kk], options_.skip, 1));
+    on_caller[kk] = std::this_thread::get_id() == caller;
+  });
+  for (std::size_t k = 0; k < missing.size(); ++k) {
+    worker_cpu_seconds_ += on_caller[k] ? runs[k]->worker_seconds : runs[k]->seconds;
+    sensitivity_runs_[missing[k]] = std::move(runs[k]);
+  }
+}
+
+// The exact method: every component from one sensitivity run of the manoeuvre (its CPU time shared
+// equally among them), composed with the baseline geometry like the other methods.
+QuicknessGradient ExactQuicknessGradient(PerturbationSet& set, const QuicknessLeg& leg,
+                                         QuicknessGradient g) {
+  if (!ReportProgress(set.options().progress, 0, 1)) {
+    g.message = "cancelled";
+    return g;
+  }
+  const ManeuverSensitivity& run = set.SensitivityRun(leg.input);
+  const QuicknessSensitivity qd = QuicknessDerivatives(run);
+  if (!qd.ok) {
+    g.message = "exact gradient: " + qd.message;
+    return g;
+  }
+  const double share = run.seconds / std::max<std::size_t>(1, run.variables.size());
+  for (std::size_t c = 0; c < run.variables.size(); ++c) {
+    GradientComponent k;
+    k.variable = run.variables[c];
+    k.dx = qd.dx[static_cast<Eigen::Index>(c)];
+    k.dy = qd.dy[static_cast<Eigen::Index>(c)];
+    k.value = g.geometry.dg_dx * k.dx + g.geometry.dg_dy * k.dy;
+    k.method_seconds = share;
+    k.ok = true;
+    g.components.push_back(k);
+  }
+  g.ok = true;
+  return g;
 }
 
 }  // namespace rotorhq

@@ -229,6 +229,12 @@ struct QuicknessGradient {
 QuicknessGradient QuicknessConstraintGradient(PerturbationSet& set, std::string_view id,
                                               GradientMethod method);
 
+/// The exact method's gradient of a quickness constraint along `leg` (core/design/exact_gradient.hpp):
+/// every component from the set's sensitivity run of the manoeuvre, composed with the baseline
+/// geometry already in `g` (constraint, g, point, geometry), its CPU time shared equally.
+QuicknessGradient ExactQuicknessGradient(PerturbationSet& set, const QuicknessLeg& leg,
+                                         QuicknessGradient g);
+
 /// The chart point of a low-order/condensed model's response to the manoeuvre input, and how it was
 /// made.
 struct LowOrderPoint {

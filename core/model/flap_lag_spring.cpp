@@ -18,8 +18,9 @@ Eigen::Matrix<S, 2, 2> FlapLagStiffnessT(const S& k_beta, const S& k_zeta, const
   Eigen::Matrix<S, 2, 2> soft = Eigen::Matrix<S, 2, 2>::Zero();
   soft(0, 0) = S(1.0 / k_beta);
   soft(1, 1) = S(1.0 / k_zeta);
-  const Eigen::Matrix<S, 2, 2> compliance =
-      S(1.0 - coupling_r) * soft + coupling_r * (p * soft * p).eval();
+  // As the double model always wrote it: Eigen folds the scalar into the product, which rounds
+  // differently from scaling the evaluated product.
+  const Eigen::Matrix<S, 2, 2> compliance = S(1.0 - coupling_r) * soft + coupling_r * (p * soft * p);
   return compliance.inverse();
 }
 
