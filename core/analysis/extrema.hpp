@@ -38,7 +38,7 @@ struct Extremum {
   /// direction integrated, the signal's weights times the state sensitivities at t_s. At a root of
   /// the signal's derivative this is the total derivative of the extremum's value (the envelope
   /// theorem: the shift of t_s does not change the value to first order); at a corner t_s is fixed.
-  Eigen::RowVectorXd value_sensitivity;
+  Eigen::RowVectorXd value_sensitivity = {};
 };
 
 /// Every local extremum of one signal over a record [0, t_end], in time order, and its end values.
@@ -49,7 +49,7 @@ struct SignalExtrema {
   double final_slope = 0.0;  ///< ds/dt at the end of the record
   double t_end_s = 0.0;
   /// Sensitivity runs only: d initial_value / d p and d final_value / d p.
-  Eigen::RowVectorXd initial_value_sensitivity, final_value_sensitivity;
+  Eigen::RowVectorXd initial_value_sensitivity = {}, final_value_sensitivity = {};
 };
 
 /// Classifies a sign change of a derivative d (from d_before to d_after) as an extremum of the
