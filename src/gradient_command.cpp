@@ -153,22 +153,45 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
   if (weighting) go.fit.weighting = *weighting;
   PerturbationSet set(p, base, go);
   const std::size_t index = p.constraints.IndexOf(constraint);
-  if (p.constraints[index].gradient != ConstraintGradientPath::kQuickness) {
+  const ConstraintGradientPath path = p.constraints[index].gradient;
+  if (path != ConstraintGradientPath::kQuickness) {
     std::string message;
     const double t0 = ThreadCpuSeconds();
-    const auto grad = ConstraintGradientByFiniteDifferences(set, constraint, &message);
-    const double seconds = ThreadCpuSeconds() - t0;
-    if (!message.empty()) {
-      fmt::print(stderr, "rotorhq: {}\n", message);
-      return kExitNumerical;
-    }
+    const double w0 = set.WorkerCpuSeconds();
     Json j;
-    j["method"] = "linearization";
     j["constraint"] = constraint;
-    j["note"] =
-        "bandwidth, stability and attitude-hold constraints are differenced from the perturbed "
-        "linearizations; --method applies to quickness constraints";
+    std::array<double, kNumDesignVariables> grad{};
+    std::string how;  // for the text output
+    const LinearizationGradients* lg = nullptr;
+    if (method == GradientMethod::kExact && path != ConstraintGradientPath::kFullEvaluation)
+      lg = &set.ExactLinearization();
+    if (lg && lg->ok && lg->exact[index]) {
+      grad = lg->rows[index];
+      j["method"] = "exact";
+      j["method_detail"] = lg->method[index];
+      how = lg->method[index];
+    } else {
+      if (lg) {
+        j["fallback"] = {{"from", "exact"},
+                         {"reason", lg->ok ? lg->failure[index] : lg->message}};
+      }
+      grad = ConstraintGradientByFiniteDifferences(set, constraint, &message);
+      if (!message.empty()) {
+        fmt::print(stderr, "rotorhq: {}\n", message);
+        return kExitNumerical;
+      }
+      const bool whole = path == ConstraintGradientPath::kFullEvaluation;
+      j["method"] = whole ? "evaluation differences" : "linearization differences";
+      how = whole ? "finite differences of the perturbed evaluations"
+                  : "finite differences of the perturbed linearizations";
+      j["note"] = whole ? "this constraint is differenced over whole evaluations of the "
+                          "perturbed designs (no exact gradient for it yet)"
+                        : "bandwidth, stability and attitude-hold constraints are differenced "
+                          "from the perturbed linearizations unless --method exact";
+    }
+    const double seconds = ThreadCpuSeconds() - t0 + (set.WorkerCpuSeconds() - w0);
     j["g"] = base.constraints[index].value;
+    j["cpu_seconds"] = seconds;
     j["components"] = Json::array();
     for (int i = 0; i < kNumDesignVariables; ++i) {
       j["components"].push_back(
@@ -179,9 +202,10 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
     if (o.json) {
       fmt::print("{}\n", j.dump(2));
     } else {
-      fmt::print(
-          "Gradient of {} (g = {:+.5f}) by finite differences of the perturbed linearizations\n",
-          j["constraint"].get<std::string>(), j["g"].get<double>());
+      fmt::print("Gradient of {} (g = {:+.5f}) by {}\n", j["constraint"].get<std::string>(),
+                 j["g"].get<double>(), how);
+      if (j.contains("fallback"))
+        fmt::print("  (exact not available: {})\n", j["fallback"]["reason"].get<std::string>());
       for (int i = 0; i < kNumDesignVariables; ++i) {
         fmt::print("  {:<8} {:+12.5e} per {}\n", DesignTable()[static_cast<std::size_t>(i)].name,
                    grad[static_cast<std::size_t>(i)],

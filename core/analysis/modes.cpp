@@ -267,12 +267,7 @@ ModeSet ComputeModes(const LinearModel& model, double omega_rad_s, const ModeOpt
       if (numerically_real) l = {l.real(), 0.0};
       if (!numerically_real && l.imag() < 0.0) continue;  // keep one of each complex pair
       Mode md;
-      md.eigenvalue = l;
-      md.natural_frequency_rad_s = std::abs(l);
-      md.damped_frequency_rad_s = std::abs(l.imag());
-      md.frequency_per_rev = md.damped_frequency_rad_s / omega_rad_s;
-      md.damping_ratio =
-          md.natural_frequency_rad_s > 0 ? -l.real() / md.natural_frequency_rad_s : 1.0;
+      SetEigenvalue(md, l, omega_rad_s);
       md.participation_reliable = b.reliable[static_cast<std::size_t>(k)];
       Eigen::VectorXd part = Eigen::VectorXd::Zero(n);
       md.eigenvector = Eigen::VectorXcd::Zero(n);
@@ -540,6 +535,53 @@ const Mode* LeastStable(const std::vector<Mode>& modes, bool (*pred)(const Mode&
     if (pred(m) && (!best || m.eigenvalue.real() > best->eigenvalue.real())) best = &m;
   }
   return best;
+}
+
+void SetEigenvalue(Mode& md, std::complex<double> l, double omega_rad_s) {
+  md.eigenvalue = l;
+  md.natural_frequency_rad_s = std::abs(l);
+  md.damped_frequency_rad_s = std::abs(l.imag());
+  md.frequency_per_rev = md.damped_frequency_rad_s / omega_rad_s;
+  md.damping_ratio = md.natural_frequency_rad_s > 0 ? -l.real() / md.natural_frequency_rad_s : 1.0;
+}
+
+EigenvalueDerivatives DifferentiateEigenvalues(const Eigen::MatrixXd& A,
+                                               const std::vector<Mode>& modes,
+                                               const std::vector<Eigen::MatrixXd>& dA) {
+  using Complex = std::complex<double>;
+  const Eigen::Index n = A.rows(), nm = static_cast<Eigen::Index>(modes.size());
+  const auto nd = static_cast<Eigen::Index>(dA.size());
+  EigenvalueDerivatives out;
+  out.d_lambda.setConstant(nm, nd, Complex(std::nan(""), std::nan("")));
+  out.reason.assign(modes.size(), {});
+  const Eigen::MatrixXcd Ac = A.cast<Complex>();
+  const double scale = std::max(A.cwiseAbs().maxCoeff(), 1e-300);
+  for (Eigen::Index k = 0; k < nm; ++k) {
+    const Complex l = modes[static_cast<std::size_t>(k)].eigenvalue;
+    // Inverse iteration a little off the eigenvalue: two steps reach the eigenvectors to
+    // round-off for a simple eigenvalue (the shift's distance is ~1e-9 of the spectrum's scale).
+    const Complex shift = l + Complex(1e-9, 1e-9) * std::max(1.0, std::abs(l));
+    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(Ac - shift * Eigen::MatrixXcd::Identity(n, n));
+    Eigen::VectorXcd v = Eigen::VectorXcd::Ones(n), w = Eigen::VectorXcd::Ones(n);
+    for (int it = 0; it < 3; ++it) {
+      v = lu.solve(v).normalized();
+      // (A - shift)^H w = b through the LU of A - shift: solve with the adjoint.
+      w = lu.adjoint().solve(w).normalized();
+    }
+    const double residual = std::max((Ac * v - l * v).norm(), (Ac.adjoint() * w - std::conj(l) * w).norm());
+    const Complex wv = w.dot(v);  // w^H v
+    auto& why = out.reason[static_cast<std::size_t>(k)];
+    if (!v.allFinite() || !w.allFinite() || residual > 1e-7 * scale) {
+      why = "its eigenvectors could not be computed (inverse iteration did not converge)";
+    } else if (std::abs(wv) < 1e-8) {
+      why = "the eigenvalue is defective or nearly so (repeated root): it has no derivative";
+    }
+    if (!why.empty()) continue;
+    for (Eigen::Index d = 0; d < nd; ++d) {
+      out.d_lambda(k, d) = w.dot(dA[static_cast<std::size_t>(d)].cast<Complex>() * v) / wv;
+    }
+  }
+  return out;
 }
 
 }  // namespace rotorhq

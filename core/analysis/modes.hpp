@@ -167,4 +167,22 @@ ModeSet ComputeModes(const LinearModel& model, double omega_rad_s, const ModeOpt
 /// The least stable mode (largest real part) among those satisfying `pred`; nullptr if none.
 const Mode* LeastStable(const std::vector<Mode>& modes, bool (*pred)(const Mode&));
 
+/// Sets a mode's eigenvalue and the quantities that follow from it alone (frequencies, /rev,
+/// damping ratio); its identification and eigenvector are left as they are.
+void SetEigenvalue(Mode& mode, std::complex<double> lambda, double omega_rad_s);
+
+/// Derivatives of the modes' eigenvalues along the directions of `dA` (one derivative of A per
+/// direction), for simple eigenvalues: d lambda = w^H dA v / (w^H v), v and w the right and left
+/// eigenvectors of A for lambda (inverse iteration from each mode's eigenvalue). `modes` are those
+/// ComputeModes returned for A.
+struct EigenvalueDerivatives {
+  /// modes x directions; a mode whose eigenvalue is (nearly) defective, e.g. the linked
+  /// command-model poles' double root, has no derivative: its row is NaN and `reason` says why.
+  Eigen::MatrixXcd d_lambda;
+  std::vector<std::string> reason;  ///< per mode, empty when its row is valid
+};
+EigenvalueDerivatives DifferentiateEigenvalues(const Eigen::MatrixXd& A,
+                                               const std::vector<Mode>& modes,
+                                               const std::vector<Eigen::MatrixXd>& dA);
+
 }  // namespace rotorhq

@@ -323,22 +323,9 @@ struct JetSeeds {
   DesignParametersT<J> design;
   TrimReferenceT<J> reference;
   JetSeeds(const SensitivityRequest& r) {
-    const auto& dirs = r.directions;
-    const auto& d = r.design;
-    design = {Project<J>(d.k_p, dirs),   Project<J>(d.k_phi, dirs),  Project<J>(d.k_q, dirs),
-              Project<J>(d.k_theta, dirs), Project<J>(d.k_r, dirs),  Project<J>(d.k_psi, dirs),
-              Project<J>(d.a1, dirs),    Project<J>(d.a2, dirs),     Project<J>(d.a3, dirs),
-              Project<J>(d.a4, dirs),    Project<J>(d.a_r, dirs),    Project<J>(d.k_beta, dirs),
-              Project<J>(d.k_zeta, dirs), Project<J>(d.coupling_r, dirs)};
-    const auto& q = r.reference;
-    reference.controls = {Project<J>(q.controls.theta0, dirs), Project<J>(q.controls.theta1c, dirs),
-                          Project<J>(q.controls.theta1s, dirs),
-                          Project<J>(q.controls.theta_tr, dirs)};
-    reference.phi_rad = Project<J>(q.phi_rad, dirs);
-    reference.theta_rad = Project<J>(q.theta_rad, dirs);
-    reference.psi_rad = Project<J>(q.psi_rad, dirs);
-    reference.u_m_s = Project<J>(q.u_m_s, dirs);
-    reference.v_m_s = Project<J>(q.v_m_s, dirs);
+    auto project = [&r](const DesignJet& a) { return Project<J>(a, r.directions); };
+    design = MapDesignParameters<J>(r.design, project);
+    reference = MapReference<J>(r.reference, project);
   }
   // The state as jets whose derivative c is column c of S.
   static StateVectorT<J> State(const Eigen::Ref<const Eigen::VectorXd>& y,
@@ -355,13 +342,13 @@ struct JetSeeds {
            const Eigen::Ref<const Eigen::MatrixXd>& S, const PilotInputs& pilot, double azimuth,
            Eigen::Ref<Eigen::MatrixXd> Sdot) const {
     const StateVectorT<J> f =
-        ClosedLoopDerivativesT<J>(m, design, reference, State(y, S), pilot, azimuth);
+        ClosedLoopDerivativesT<J>(m, design, reference, State(y, S), CastPilot<J>(pilot), azimuth);
     for (int k = 0; k < kNumStates; ++k) Sdot.row(k) = f[k].derivatives().head(S.cols()).transpose();
   }
   // d (theta0, theta1c, theta1s, theta_tr) / d p at (y, S).
   Eigen::MatrixXd Controls(const ModelParameters& m, const Eigen::VectorXd& y,
                            const Eigen::MatrixXd& S, const PilotInputs& pilot) const {
-    const FcsOutputT<J> f = EvaluateFcsT<J>(m, design, reference, State(y, S), pilot);
+    const FcsOutputT<J> f = EvaluateFcsT<J>(m, design, reference, State(y, S), CastPilot<J>(pilot));
     Eigen::MatrixXd du(kNumControls, S.cols());
     du.row(0) = f.controls.theta0.derivatives().head(S.cols()).transpose();
     du.row(1) = f.controls.theta1c.derivatives().head(S.cols()).transpose();
@@ -404,7 +391,8 @@ Eigen::MatrixXd ClosedLoopJacobian(const ModelParameters& m, const TrimReference
   StateVectorT<WideJet> xj;
   for (int k = 0; k < kNumStates; ++k) xj[k] = WideJet(x[k], kWideDirections, k);
   const StateVectorT<WideJet> f = ClosedLoopDerivativesT<WideJet>(
-      m, CastDesign<WideJet>(m.design), CastReference<WideJet>(ref), xj, pilot, azimuth_rad);
+      m, CastDesign<WideJet>(m.design), CastReference<WideJet>(ref), xj, CastPilot<WideJet>(pilot),
+      azimuth_rad);
   Eigen::MatrixXd J(kNumStates, kNumStates);
   for (int k = 0; k < kNumStates; ++k)
     J.row(k) = f[k].derivatives().head<kNumStates>().transpose();

@@ -255,6 +255,20 @@ void PerturbationSet::PrefetchSensitivityRuns(const std::vector<int>& inputs) {
   }
 }
 
+const LinearizationGradients& PerturbationSet::ExactLinearization() {
+  if (!exact_linearization_) {
+    const TrimSensitivity* trim = nullptr;
+    for (const auto& [input, run] : sensitivity_runs_)
+      if (run && run->trim.ok) trim = &run->trim;
+    const double c0 = ThreadCpuSeconds();
+    exact_linearization_ = std::make_unique<LinearizationGradients>(
+        ExactLinearizationGradients(problem_, baseline_, options_.skip, trim));
+    worker_cpu_seconds_ +=
+        std::max(0.0, exact_linearization_->seconds - (ThreadCpuSeconds() - c0));
+  }
+  return *exact_linearization_;
+}
+
 // The exact method: every component from one sensitivity run of the manoeuvre (its CPU time shared
 // equally among them), composed with the baseline geometry like the other methods.
 QuicknessGradient ExactQuicknessGradient(PerturbationSet& set, const QuicknessLeg& leg,

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "core/analysis/linearization_sensitivity.hpp"
 #include "core/analysis/simulate.hpp"
 #include "core/analysis/trim.hpp"
 #include "core/design/problem.hpp"
@@ -65,5 +66,38 @@ QuicknessSensitivity QuicknessDerivatives(const ManeuverSensitivity& run);
 /// history: ControlEffort differentiated through the controls' sensitivities.
 Eigen::RowVectorXd ControlEffortDerivative(const ManeuverSensitivity& run, const TrimResult& trim,
                                            const ObjectiveSettings& settings);
+
+/// Exact gradients of the constraints that read the closed-loop linearization (bandwidth, phase
+/// delay, rotor and closed-loop stability, attitude hold), from the linearization's exact design
+/// derivatives (ClosedLoopLinearizationSensitivity: the trim moving by its sensitivities):
+///  - an eigenvalue constraint (Re lambda of a selected mode plus a margin): d lambda =
+///    w^H dA v / (w^H v) for every mode (DifferentiateEigenvalues), then the constraint evaluated on
+///    the modes moved by +-h d lambda (its value is linear in the eigenvalues, so this is exact to
+///    round-off; it keeps the constraint's own selection of the mode). A constraint whose value a
+///    mode without derivative (a double root) decides has none;
+///  - a bandwidth chart: d omega_BW and d tau_p by the implicit crossings (DifferentiateBandwidth),
+///    composed with the Level 1 boundary's dg/dx, dg/dy as the finite-difference path does;
+///  - any other (the attitude hold): the criterion differenced along the exact linearization,
+///    (g(L + h dL) - g(L - h dL)) / 2h with L the baseline's closed loop: no trim and no model
+///    evaluation in the difference, only the criterion's own truncation error.
+struct LinearizationGradients {
+  bool ok = false;
+  std::string message;  ///< why none (the trim sensitivities or the jets failed), when !ok
+  std::vector<int> variables;  ///< the design variables differentiated
+  /// Per constraint of the registry: whether its row is exact here, the row (dg/dX_i per SI unit,
+  /// zero for skipped variables), how it was obtained, or why not (`method` empty then).
+  std::vector<bool> exact;
+  std::vector<std::array<double, kNumDesignVariables>> rows;
+  std::vector<std::string> method;
+  std::vector<std::string> failure;
+  double seconds = 0;  ///< CPU time of all of it (every thread)
+};
+
+/// The exact rows of every constraint whose gradient path is kLinearization or kBandwidthChart.
+/// `trim` (the baseline trim's sensitivities, e.g. of a sensitivity run) saves recomputing them.
+LinearizationGradients ExactLinearizationGradients(
+    const Problem& problem, const Evaluation& baseline,
+    const std::array<bool, kNumDesignVariables>& skip, const TrimSensitivity* trim = nullptr,
+    int threads = 2);
 
 }  // namespace rotorhq

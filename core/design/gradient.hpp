@@ -38,6 +38,7 @@
 #include "core/analysis/reduce.hpp"
 #include "core/analysis/transfer_function_fit.hpp"
 #include "core/design/exact_gradient.hpp"
+#include "core/model/parallel_for.hpp"
 #include "core/design/gradient_method.hpp"
 #include "core/design/problem.hpp"
 #include "core/model/progress.hpp"
@@ -145,6 +146,9 @@ class PerturbationSet {
   /// time over two threads), so that SensitivityRun then finds them: the optimizer's gradient needs
   /// both manoeuvres' runs.
   void PrefetchSensitivityRuns(const std::vector<int>& inputs);
+  /// The exact gradients of the linearization's constraints (GradientMethod::kExact; computed on
+  /// first use, with the trim sensitivities of a sensitivity run when one has been flown).
+  const LinearizationGradients& ExactLinearization();
   /// CPU time the sensitivity runs spent on threads other than the caller's (the caller's own is in
   /// its ThreadCpuSeconds), for the cost accounting.
   double WorkerCpuSeconds() const { return worker_cpu_seconds_; }
@@ -160,6 +164,7 @@ class PerturbationSet {
   std::map<std::pair<int, int>, std::unique_ptr<PerturbedDesign>> cache_;
   std::optional<double> baseline_linear_effort_;
   std::map<int, std::unique_ptr<ManeuverSensitivity>> sensitivity_runs_;
+  std::unique_ptr<LinearizationGradients> exact_linearization_;
   double worker_cpu_seconds_ = 0;
 };
 
@@ -333,6 +338,10 @@ struct ProblemGradient {
   /// Quickness constraints whose low-order gradient failed (its guard or its model) and whose full
   /// gradient was used instead, with the reason.
   std::vector<GradientFallback> fallbacks;
+  /// How each constraint's row was obtained (registry order): a quickness method's name, "exact"
+  /// for the exact linearization's rows, "linearization differences" or "evaluation differences"
+  /// for the perturbed designs'; empty for a row the optimization does not use.
+  std::vector<std::string> methods;
   double seconds = 0;                ///< wall time
   double cpu_seconds = 0;  ///< CPU time of the calling thread and the threads it started, all of it
   double quickness_cpu_seconds = 0;  ///< of which the two quickness gradients
@@ -354,18 +363,23 @@ std::array<double, kNumDesignVariables> PhaseObjectiveGradient(const ProblemGrad
 /// its chart geometry, the linearization-based ones re-evaluated on the perturbed linearizations,
 /// any other by finite differences of the full evaluation; the objective's from `effort`. A
 /// quickness constraint whose low-order gradient fails (QuicknessGradient::low_order_failed) gets
-/// the full gradient instead, listed in `fallbacks`.
+/// the full gradient instead, listed in `fallbacks`. With kExact on both axes the linearization's
+/// constraints take their exact rows (ExactLinearizationGradients; one that has none is differenced
+/// and listed in `fallbacks`), so that no perturbed design is trimmed unless a constraint of
+/// another path is optimized; an exact quickness gradient that fails falls back to full.
 ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll_method,
                                        GradientMethod pitch_method,
                                        EffortGradient effort = EffortGradient::kNonlinear);
+
+/// The variables a gradient differences (those the options do not skip): its progress total.
+int DifferencedVariables(const GradientOptions& o);
+/// The sign of variable i's one-sided step: +1, or -1 where +h would leave the bounds.
+int ForwardSign(const PerturbationSet& set, int i);
 
 /// Gradient of constraint `id` (any path but kQuickness, which throws std::invalid_argument) by
 /// finite differences as ComputeProblemGradient makes it. `message` receives the reason when a
 /// perturbed design fails (the failed components are zero).
 std::array<double, kNumDesignVariables> ConstraintGradientByFiniteDifferences(
     PerturbationSet& set, std::string_view id, std::string* message = nullptr);
-
-/// CPU time of the calling thread, s (for the cost accounting).
-double ThreadCpuSeconds();
 
 }  // namespace rotorhq

@@ -214,8 +214,26 @@ std::vector<StepInput> YawPulseInputs(const ManeuverSettings& s) {
 }
 
 hq::BandwidthResult YawBandwidth(const LinearModel& closed_loop) {
-  return hq::ComputeBandwidth(FrequencyResponseEvaluator(closed_loop, kPedal, kPsi),
-                              hq::ResponseType::kRate);
+  return ComputeBandwidth(closed_loop, BandwidthLegOf(kPedal));
+}
+
+BandwidthLeg BandwidthLegOf(int axis) {
+  using hq::ResponseType;
+  switch (axis) {
+    case kLateral:
+      return {kLateral, kPhi, ResponseType::kAttitudeCommand, &Evaluation::roll_bandwidth};
+    case kLongitudinal:
+      return {kLongitudinal, kTheta, ResponseType::kAttitudeCommand, &Evaluation::pitch_bandwidth};
+    case kPedal:
+      return {kPedal, kPsi, ResponseType::kRate, &Evaluation::yaw_bandwidth};
+    default:
+      throw std::invalid_argument(fmt::format("axis {} has no bandwidth chart.", axis));
+  }
+}
+
+hq::BandwidthResult ComputeBandwidth(const LinearModel& closed_loop, const BandwidthLeg& leg) {
+  return hq::ComputeBandwidth(FrequencyResponseEvaluator(closed_loop, leg.input, leg.output),
+                              leg.type);
 }
 
 std::vector<double> HeightRate(const SimulationResult& sim, const TrimResult& trim) {
@@ -405,10 +423,8 @@ Evaluation Evaluate(const Problem& problem, const Design& design, const Evaluate
 
   // Small amplitude: attitude responses to the pilot's attitude commands, closed loop.
   const auto& cl = ev.linearization.closed_loop;
-  ev.roll_bandwidth = hq::ComputeBandwidth(FrequencyResponseEvaluator(cl, kLateral, kPhi),
-                                           hq::ResponseType::kAttitudeCommand);
-  ev.pitch_bandwidth = hq::ComputeBandwidth(FrequencyResponseEvaluator(cl, kLongitudinal, kTheta),
-                                            hq::ResponseType::kAttitudeCommand);
+  ev.roll_bandwidth = ComputeBandwidth(cl, BandwidthLegOf(kLateral));
+  ev.pitch_bandwidth = ComputeBandwidth(cl, BandwidthLegOf(kLongitudinal));
   {
     const auto holds = AttitudeHolds(cl);
     ev.roll_hold = holds[0];

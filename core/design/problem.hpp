@@ -297,6 +297,20 @@ std::vector<StepInput> YawPulseInputs(const ManeuverSettings& s);
 /// of gain and phase bandwidth).
 hq::BandwidthResult YawBandwidth(const LinearModel& closed_loop);
 
+/// The small-amplitude response behind an axis's bandwidth chart: the pilot input, the closed
+/// loop's output (its attitude), the response type the chart assumes and where an evaluation keeps
+/// the result (roll and pitch: attitude command; yaw: heading from the pedal's rate command).
+struct BandwidthLeg {
+  int input;
+  int output;
+  hq::ResponseType type;
+  hq::BandwidthResult Evaluation::*result;
+};
+/// For kLateral, kLongitudinal or kPedal (std::invalid_argument otherwise).
+BandwidthLeg BandwidthLegOf(int axis);
+/// The bandwidth of `leg` on a closed loop.
+hq::BandwidthResult ComputeBandwidth(const LinearModel& closed_loop, const BandwidthLeg& leg);
+
 /// The height rate (m/s, up positive, relative to trim) of a nonlinear simulation's samples: the
 /// body velocities rotated by the Euler angles.
 std::vector<double> HeightRate(const SimulationResult& sim, const TrimResult& trim);

@@ -24,12 +24,21 @@ inline constexpr int kNumControls = 4;
 /// The pilot's inputs as perturbations from trim: lateral and longitudinal are attitude commands
 /// (rad of commanded roll / pitch attitude, positive right roll / nose up), collective is rad of
 /// collective pitch, pedal is a yaw-rate command (rad/s, positive nose right).
-struct PilotInputs {
-  double lateral = 0.0;
-  double longitudinal = 0.0;
-  double collective = 0.0;
-  double pedal = 0.0;
+/// For any scalar type of core/model/scalar.hpp (jets: derivatives with respect to the pilot's
+/// inputs, the closed loop's B and D matrices).
+template <class S = double>
+struct PilotInputsT {
+  S lateral = S(0.0), longitudinal = S(0.0);  ///< attitude commands, rad
+  S collective = S(0.0);                      ///< rad
+  S pedal = S(0.0);                           ///< yaw-rate command, rad/s
 };
+using PilotInputs = PilotInputsT<double>;
+
+/// The inputs as constants of scalar type S (no derivatives).
+template <class S>
+PilotInputsT<S> CastPilot(const PilotInputs& p) {
+  return {S(p.lateral), S(p.longitudinal), S(p.collective), S(p.pedal)};
+}
 
 inline constexpr int kNumPilotInputs = 4;
 enum PilotAxis : int { kLateral = 0, kLongitudinal, kCollective, kPedal };

@@ -5,7 +5,7 @@ namespace rotorhq {
 template <class S>
 FcsOutputT<S> EvaluateFcsT(const ModelParameters& m, const DesignParametersT<S>& d,
                            const TrimReferenceT<S>& ref, const StateVectorT<S>& x,
-                           const PilotInputs& pilot) {
+                           const PilotInputsT<S>& pilot) {
   const auto& p = m.aircraft.fcs;
   FcsOutputT<S> out;
 
@@ -55,18 +55,15 @@ FcsOutput EvaluateFcs(const ModelParameters& m, const TrimReference& ref, const 
   return EvaluateFcsT<double>(m, m.design, ref, x, pilot);
 }
 
-template FcsOutputT<double> EvaluateFcsT(const ModelParameters&, const DesignParametersT<double>&,
-                                         const TrimReferenceT<double>&,
-                                         const StateVectorT<double>&, const PilotInputs&);
-template FcsOutputT<DesignJet> EvaluateFcsT(const ModelParameters&,
-                                            const DesignParametersT<DesignJet>&,
-                                            const TrimReferenceT<DesignJet>&,
-                                            const StateVectorT<DesignJet>&, const PilotInputs&);
-template FcsOutputT<HalfJet> EvaluateFcsT(const ModelParameters&, const DesignParametersT<HalfJet>&,
-                                          const TrimReferenceT<HalfJet>&,
-                                          const StateVectorT<HalfJet>&, const PilotInputs&);
-template FcsOutputT<WideJet> EvaluateFcsT(const ModelParameters&, const DesignParametersT<WideJet>&,
-                                          const TrimReferenceT<WideJet>&,
-                                          const StateVectorT<WideJet>&, const PilotInputs&);
+#define ROTORHQ_INSTANTIATE_FCS(S)                                                             \
+  template FcsOutputT<S> EvaluateFcsT(const ModelParameters&, const DesignParametersT<S>&,     \
+                                      const TrimReferenceT<S>&, const StateVectorT<S>&,          \
+                                      const PilotInputsT<S>&);
+ROTORHQ_INSTANTIATE_FCS(double)
+ROTORHQ_INSTANTIATE_FCS(DesignJet)
+ROTORHQ_INSTANTIATE_FCS(HalfJet)
+ROTORHQ_INSTANTIATE_FCS(WideJet)
+ROTORHQ_INSTANTIATE_FCS(TangentJet)
+#undef ROTORHQ_INSTANTIATE_FCS
 
 }  // namespace rotorhq

@@ -35,18 +35,23 @@ struct TrimReferenceT {
     v_m_s = S(0);  ///< trim body velocities (the velocity compensation acts on changes)
 };
 using TrimReference = TrimReferenceT<double>;
+/// Every quantity of r mapped by f (one scalar type to another).
+template <class S, class T, class F>
+TrimReferenceT<S> MapReference(const TrimReferenceT<T>& r, F f) {
+  TrimReferenceT<S> c;
+  c.controls = {f(r.controls.theta0), f(r.controls.theta1c), f(r.controls.theta1s),
+                f(r.controls.theta_tr)};
+  c.phi_rad = f(r.phi_rad);
+  c.theta_rad = f(r.theta_rad);
+  c.psi_rad = f(r.psi_rad);
+  c.u_m_s = f(r.u_m_s);
+  c.v_m_s = f(r.v_m_s);
+  return c;
+}
 /// The reference as another scalar type, with no derivatives (constants).
 template <class S>
 TrimReferenceT<S> CastReference(const TrimReference& r) {
-  TrimReferenceT<S> c;
-  c.controls = {S(r.controls.theta0), S(r.controls.theta1c), S(r.controls.theta1s),
-                S(r.controls.theta_tr)};
-  c.phi_rad = S(r.phi_rad);
-  c.theta_rad = S(r.theta_rad);
-  c.psi_rad = S(r.psi_rad);
-  c.u_m_s = S(r.u_m_s);
-  c.v_m_s = S(r.v_m_s);
-  return c;
+  return MapReference<S>(r, [](double v) { return S(v); });
 }
 
 template <class S = double>
@@ -63,6 +68,6 @@ FcsOutput EvaluateFcs(const ModelParameters& m, const TrimReference& ref, const 
 template <class S>
 FcsOutputT<S> EvaluateFcsT(const ModelParameters& m, const DesignParametersT<S>& d,
                            const TrimReferenceT<S>& ref, const StateVectorT<S>& x,
-                           const PilotInputs& pilot);
+                           const PilotInputsT<S>& pilot);
 
 }  // namespace rotorhq

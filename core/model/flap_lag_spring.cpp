@@ -37,5 +37,7 @@ template Eigen::Matrix<HalfJet, 2, 2> FlapLagStiffnessT(const HalfJet&, const Ha
                                                         const HalfJet&, const HalfJet&);
 template Eigen::Matrix<WideJet, 2, 2> FlapLagStiffnessT(const WideJet&, const WideJet&,
                                                         const WideJet&, const WideJet&);
+template Eigen::Matrix<TangentJet, 2, 2> FlapLagStiffnessT(const TangentJet&, const TangentJet&,
+                                                           const TangentJet&, const TangentJet&);
 
 }  // namespace rotorhq

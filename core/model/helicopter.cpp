@@ -1,3 +1,7 @@
+// The 14 x 14 mass matrix of TangentJet (jets of wide jets) takes 141 kB: above Eigen's default
+// 128 kB limit for fixed-size objects on the stack, below every thread's stack (8 MB). Only this
+// limit's static assertion reads the macro, so defining it here changes no layout.
+#define EIGEN_STACK_ALLOCATION_LIMIT 262144
 #include "core/model/helicopter.hpp"
 
 #include <array>
@@ -44,6 +48,29 @@ SystemVectorT<S> SolveMass(const SystemMatrixT<S>& mass, const SystemVectorT<S>&
   if constexpr (std::is_same_v<S, double>) {
     // Symmetric positive definite (kinetic energy): LDLT is exact and cheap at 14x14.
     return mass.ldlt().solve(rhs);
+  } else if constexpr (kIsNestedJet<S>) {
+    // Jets of jets: the same identity one level up, each part solved as the inner jet type.
+    using Inner = typename S::Real;
+    constexpr int n = kNumAccelerations;
+    SystemMatrixT<Inner> mv;
+    SystemVectorT<Inner> rv;
+    for (int i = 0; i < n; ++i) {
+      rv[i] = rhs[i].value();
+      for (int j = 0; j < n; ++j) mv(i, j) = mass(i, j).value();
+    }
+    const SystemVectorT<Inner> z = SolveMass<Inner>(mv, rv);
+    SystemVectorT<S> out;
+    for (int i = 0; i < n; ++i) out[i].value() = z[i];
+    for (Eigen::Index k = 0; k < S::DerType::RowsAtCompileTime; ++k) {
+      SystemVectorT<Inner> dr;
+      for (int i = 0; i < n; ++i) {
+        dr[i] = rhs[i].derivatives()(k);
+        for (int j = 0; j < n; ++j) dr[i] -= mass(i, j).derivatives()(k) * z[j];
+      }
+      const SystemVectorT<Inner> dz = SolveMass<Inner>(mv, dr);
+      for (int i = 0; i < n; ++i) out[i].derivatives()(k) = dz[i];
+    }
+    return out;
   } else {
     constexpr int n = kNumAccelerations;
     constexpr int nd = S::DerType::RowsAtCompileTime;  // fixed-size jets: no allocation here
@@ -232,7 +259,7 @@ StateVectorT<S> AirframeDerivativesT(const ModelParameters& m, const DesignParam
 template <class S>
 StateVectorT<S> ClosedLoopDerivativesT(const ModelParameters& m, const DesignParametersT<S>& d,
                                        const TrimReferenceT<S>& ref, const StateVectorT<S>& x,
-                                       const PilotInputs& pilot, double azimuth_rad,
+                                       const PilotInputsT<S>& pilot, double azimuth_rad,
                                        AirframeDiagnostics* diagnostics) {
   const FcsOutputT<S> fcs = EvaluateFcsT<S>(m, d, ref, x, pilot);
   StateVectorT<S> xdot = AirframeDerivativesT<S>(m, d, x, fcs.controls, azimuth_rad, diagnostics);
@@ -259,11 +286,12 @@ StateVector ClosedLoopDerivatives(const ModelParameters& m, const TrimReference&
       const ControlsT<S>&, double, AirframeDiagnostics*);                                    \
   template StateVectorT<S> ClosedLoopDerivativesT<S>(                                        \
       const ModelParameters&, const DesignParametersT<S>&, const TrimReferenceT<S>&,         \
-      const StateVectorT<S>&, const PilotInputs&, double, AirframeDiagnostics*);
+      const StateVectorT<S>&, const PilotInputsT<S>&, double, AirframeDiagnostics*);
 ROTORHQ_INSTANTIATE_HELICOPTER(double)
 ROTORHQ_INSTANTIATE_HELICOPTER(DesignJet)
 ROTORHQ_INSTANTIATE_HELICOPTER(WideJet)
 ROTORHQ_INSTANTIATE_HELICOPTER(HalfJet)
+ROTORHQ_INSTANTIATE_HELICOPTER(TangentJet)
 #undef ROTORHQ_INSTANTIATE_HELICOPTER
 
 }  // namespace rotorhq

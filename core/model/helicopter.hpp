@@ -45,7 +45,7 @@ StateVectorT<S> AirframeDerivativesT(const ModelParameters& m, const DesignParam
 template <class S>
 StateVectorT<S> ClosedLoopDerivativesT(const ModelParameters& m, const DesignParametersT<S>& d,
                                        const TrimReferenceT<S>& ref, const StateVectorT<S>& x,
-                                       const PilotInputs& pilot, double azimuth_rad,
+                                       const PilotInputsT<S>& pilot, double azimuth_rad,
                                        AirframeDiagnostics* diagnostics = nullptr);
 
 /// Individual-blade flap and lag angles and rates of blade k from the multiblade states (N = 4).

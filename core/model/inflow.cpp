@@ -31,5 +31,6 @@ template InflowDerivativesT<double> PittPetersDerivativesT(const InflowInputsT<d
 template InflowDerivativesT<DesignJet> PittPetersDerivativesT(const InflowInputsT<DesignJet>&);
 template InflowDerivativesT<WideJet> PittPetersDerivativesT(const InflowInputsT<WideJet>&);
 template InflowDerivativesT<HalfJet> PittPetersDerivativesT(const InflowInputsT<HalfJet>&);
+template InflowDerivativesT<TangentJet> PittPetersDerivativesT(const InflowInputsT<TangentJet>&);
 
 }  // namespace rotorhq

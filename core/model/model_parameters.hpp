@@ -29,11 +29,16 @@ struct DesignParametersT {
   S coupling_r = S(0);  ///< Ormiston-Hodges flap-lag structural coupling R, -
 };
 using DesignParameters = DesignParametersT<double>;
+/// Every parameter of d mapped by f (one scalar type to another), in the fields' order.
+template <class S, class T, class F>
+DesignParametersT<S> MapDesignParameters(const DesignParametersT<T>& d, F f) {
+  return {f(d.k_p), f(d.k_phi), f(d.k_q),  f(d.k_theta), f(d.k_r),    f(d.k_psi),     f(d.a1),
+          f(d.a2),  f(d.a3),    f(d.a4),   f(d.a_r),     f(d.k_beta), f(d.k_zeta), f(d.coupling_r)};
+}
 /// The design parameters as another scalar type, with no derivatives (constants).
 template <class S>
 DesignParametersT<S> CastDesign(const DesignParameters& d) {
-  return {S(d.k_p), S(d.k_phi), S(d.k_q),  S(d.k_theta), S(d.k_r),    S(d.k_psi),     S(d.a1),
-          S(d.a2),  S(d.a3),    S(d.a4),   S(d.a_r),     S(d.k_beta), S(d.k_zeta), S(d.coupling_r)};
+  return MapDesignParameters<S>(d, [](double v) { return S(v); });
 }
 
 struct ModelParameters {

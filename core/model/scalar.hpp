@@ -9,7 +9,10 @@
 ///  - Jet<kDesignDirections>: derivatives along the design variables (forward sensitivities,
 ///    trim sensitivities' right-hand sides), and Jet<kHalfDirections> for half of them;
 ///  - Jet<kWideDirections>: up to 44 directions at once: the 34 states and 10 design variables
-///    (CVODE's exact Jacobian, the trim Jacobian, the tests against finite differences).
+///    (CVODE's exact Jacobian, the trim Jacobian, the tests against finite differences);
+///  - TangentJet: a jet along one direction whose parts are wide jets, i.e. second derivatives:
+///    the wide jet's Jacobian and its derivative along the direction (how the linearization moves
+///    with a design variable, trim included).
 
 // clang-format off
 #include <Eigen/Dense>  // before the AutoDiff module, which needs Eigen's core
@@ -34,6 +37,9 @@ inline constexpr int kHalfDirections = 5;
 using DesignJet = Jet<kDesignDirections>;
 using WideJet = Jet<kWideDirections>;
 using HalfJet = Jet<kHalfDirections>;
+/// value(): a wide jet (f and its Jacobian); derivatives()(0): their derivative along one
+/// direction.
+using TangentJet = Eigen::AutoDiffScalar<Eigen::Matrix<WideJet, 1, 1>>;
 
 template <class S>
 using Vector3T = Eigen::Matrix<S, 3, 1>;
@@ -42,10 +48,23 @@ using Matrix3T = Eigen::Matrix<S, 3, 3>;
 
 /// The value of a scalar (itself for double).
 inline double ValueOf(double x) { return x; }
-template <int N>
-double ValueOf(const Jet<N>& x) {
-  return x.value();
+template <class D>
+double ValueOf(const Eigen::AutoDiffScalar<D>& x) {
+  return ValueOf(x.value());  // jets of jets: the innermost value
 }
+
+/// Sets the innermost value of x to v, leaving every derivative as it is.
+inline void SetValue(double& x, double v) { x = v; }
+template <class D>
+void SetValue(Eigen::AutoDiffScalar<D>& x, double v) {
+  SetValue(x.value(), v);
+}
+
+/// Whether S is a jet of jets (second derivatives).
+template <class S>
+inline constexpr bool kIsNestedJet = false;
+template <>
+inline constexpr bool kIsNestedJet<TangentJet> = true;
 
 /// A jet with value v and no derivatives (a constant), or v itself for double.
 template <class S>
@@ -63,7 +82,7 @@ S Hypot(const S& a, const S& b) {
     return std::hypot(a, b);
   } else {
     using std::sqrt;
-    if (a.value() == 0.0 && b.value() == 0.0) return S(0.0 * a);
+    if (ValueOf(a) == 0.0 && ValueOf(b) == 0.0) return S(0.0 * a);
     return S(sqrt(a * a + b * b));
   }
 }

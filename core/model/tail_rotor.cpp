@@ -41,10 +41,13 @@ TailRotorOutputT<S> EvaluateTailRotorT(const ModelParameters& m, const TailRotor
   S inflow = S(li);
   if constexpr (!std::is_same_v<S, double>) {
     // One Newton step with the jets: its value stays li (F(li) ~ 0) and its derivative is exact.
-    S f, df;
-    InflowResidual<S>(S(li), lambda_c, blade_element_ct0, a_half, f, df);
-    inflow = S(li - f / df);
-    inflow.value() = li;
+    // Newton doubles the order that is exact, so jets of jets (second derivatives) take two.
+    for (int step = 0; step < (kIsNestedJet<S> ? 2 : 1); ++step) {
+      S f, df;
+      InflowResidual<S>(inflow, lambda_c, blade_element_ct0, a_half, f, df);
+      inflow = S(inflow - f / df);
+      SetValue(inflow, li);
+    }
   }
   const S ct = a_half * (in.collective_rad / 3.0 - (lambda_c + inflow) / 2.0);
   TailRotorOutputT<S> out;
@@ -67,5 +70,7 @@ template TailRotorOutputT<HalfJet> EvaluateTailRotorT(const ModelParameters&,
                                                       const TailRotorInputsT<HalfJet>&);
 template TailRotorOutputT<WideJet> EvaluateTailRotorT(const ModelParameters&,
                                                       const TailRotorInputsT<WideJet>&);
+template TailRotorOutputT<TangentJet> EvaluateTailRotorT(const ModelParameters&,
+                                                         const TailRotorInputsT<TangentJet>&);
 
 }  // namespace rotorhq

@@ -117,5 +117,68 @@ TEST(ExactGradient, TheSensitivityRunReproducesTheEvaluationsChartPoint) {
   EXPECT_NEAR(q.point.y, B().ev.roll_quickness.point.y, 1e-5 * std::abs(q.point.y));
 }
 
+// dg/dX of every constraint by central differences of whole evaluations at relative step h
+// (the perturbed designs re-trimmed, re-linearized and re-evaluated): [constraint][variable].
+std::vector<std::array<double, kNumDesignVariables>> CentralOfEvaluations(const Problem& problem,
+                                                                          const Evaluation& ev,
+                                                                          double h) {
+  GradientOptions o;
+  o.relative_step = h;
+  PerturbationSet set(problem, ev, o);
+  std::vector<std::array<double, kNumDesignVariables>> out(problem.constraints.size());
+  for (int i = 0; i < kNumDesignVariables; ++i) {
+    const Evaluation& plus = set.FullEvaluation(set.Get(i, +1, false));
+    const double step = set.Get(i, +1, false).step;
+    const Evaluation& minus = set.FullEvaluation(set.Get(i, -1, false));
+    EXPECT_TRUE(plus.ok() && minus.ok());
+    for (std::size_t j = 0; j < out.size(); ++j)
+      out[j][static_cast<std::size_t>(i)] =
+          (plus.constraints[j].value - minus.constraints[j].value) / (2 * step);
+  }
+  return out;
+}
+
+TEST(ExactGradient, LinearizationConstraintsAgreeWithRichardsonCentralDifferences) {
+  const Problem& problem = B().problem;
+  const Evaluation& ev = B().ev;
+  ASSERT_TRUE(ev.ok()) << ev.message;
+  const LinearizationGradients lg = ExactLinearizationGradients(problem, ev, {});
+  ASSERT_TRUE(lg.ok) << lg.message;
+  const auto h2 = CentralOfEvaluations(problem, ev, 2e-3);
+  const auto h1 = CentralOfEvaluations(problem, ev, 1e-3);
+  // Smaller steps for the attitude holds: their margin is near a switch of the extremum that
+  // decides it, where the differences converge slowly (pitch hold's k_zeta component: 7.2e-6 at
+  // 4e-3, 5.44e-6 at 1e-3, 5.07e-6 at 2.5e-4, 5.049e-6 at 1.25e-4; exact 5.045e-6). At those
+  // steps the eigenvalue differences are already limited by round-off (1.5e-4 on the closed loop's
+  // smallest significant component), so the others keep the larger steps.
+  const auto s2 = CentralOfEvaluations(problem, ev, 2.5e-4);
+  const auto s1 = CentralOfEvaluations(problem, ev, 1.25e-4);
+  int checked = 0;
+  for (std::size_t j = 0; j < problem.constraints.size(); ++j) {
+    const ConstraintDefinition& d = problem.constraints[j];
+    if (d.gradient != ConstraintGradientPath::kLinearization &&
+        d.gradient != ConstraintGradientPath::kBandwidthChart)
+      continue;
+    ASSERT_TRUE(lg.exact[j]) << d.id << ": " << lg.failure[j];
+    const bool hold = d.kind == ConstraintKind::kAttitudeHold;
+    std::array<double, kNumDesignVariables> ref{};
+    double largest = 0.0;
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      ref[i] = hold ? (4.0 * s1[j][i] - s2[j][i]) / 3.0 : (4.0 * h1[j][i] - h2[j][i]) / 3.0;
+      largest = std::max(largest, std::abs(ref[i] * ev.design[static_cast<int>(i)]));
+    }
+    if (largest == 0.0) continue;  // a constraint the design does not move (none by default)
+    ++checked;
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      if (std::abs(ref[i] * ev.design[static_cast<int>(i)]) < 0.01 * largest) continue;
+      // The hold's differences reach 4e-4 at these steps (the step floor stops them going lower).
+      const double tolerance = hold ? 1e-3 : 1e-4;
+      EXPECT_NEAR(lg.rows[j][i], ref[i], tolerance * std::abs(ref[i]))
+          << d.id << ": " << DesignTable()[i].name << " (" << lg.method[j] << ")";
+    }
+  }
+  EXPECT_GE(checked, 10);
+}
+
 }  // namespace
 }  // namespace rotorhq

@@ -64,7 +64,7 @@ TEST(AutoDiffModel, JetValuesAreTheDoubleModels) {
     for (int k = 0; k < kNumStates; ++k) xj[k] = DesignJet(x[k]);
     const TrimReferenceT<DesignJet> rj = CastReference<DesignJet>(ref);
     const StateVectorT<DesignJet> fj = ClosedLoopDerivativesT<DesignJet>(
-        S().m, SeededDesignParameters(S().design), rj, xj, pilot, psi);
+        S().m, SeededDesignParameters(S().design), rj, xj, CastPilot<DesignJet>(pilot), psi);
     // The same operations, though not always in the same order (Eigen vectorizes the double
     // model's small products): equal to round-off.
     for (int k = 0; k < kNumStates; ++k)
@@ -108,7 +108,7 @@ TEST(AutoDiffModel, DesignDerivativesAgreeWithCentralDifferencesOfTheModel) {
   for (int k = 0; k < kNumStates; ++k) xj[k] = DesignJet(x[k], Eigen::Matrix<double, 10, 1>::Zero());
   const TrimReferenceT<DesignJet> rj = CastReference<DesignJet>(ref);
   const StateVectorT<DesignJet> fj = ClosedLoopDerivativesT<DesignJet>(
-      S().m, SeededDesignParameters(S().design), rj, xj, pilot, psi);
+      S().m, SeededDesignParameters(S().design), rj, xj, CastPilot<DesignJet>(pilot), psi);
   double worst = 0.0;
   for (int i = 0; i < kNumDesignVariables; ++i) {
     const double h = 1e-3 * std::abs(S().design[i]) + 1e-6;
