@@ -113,6 +113,35 @@ void BM_FullEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_FullEvaluation)->Unit(benchmark::kMillisecond)->Iterations(5);
 
+// The exact gradients of every linearization constraint (bandwidth, phase delay, stability,
+// attitude hold) for all 10 variables: the trim sensitivities (argument 1) or not (0, as the
+// optimizer has them from its sensitivity runs), the jets of jets on 2 threads, the eigenvalue and
+// bandwidth derivatives and the holds' directional differences.
+void BM_ExactLinearization(benchmark::State& state) {
+  const auto& s = S();
+  const ModelParameters m = BuildModelParameters(s.problem.aircraft, s.base.design);
+  const TrimSensitivity ts = TrimSensitivities(m, SeededDesignParameters(s.base.design), s.base.trim);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        ExactLinearizationGradients(s.problem, s.base, {}, state.range(0) ? nullptr : &ts));
+  }
+}
+BENCHMARK(BM_ExactLinearization)->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// The jets of jets alone: the closed loop and its derivatives along the 10 design variables.
+void BM_LinearizationSensitivity(benchmark::State& state) {
+  const auto& s = S();
+  const ModelParameters m = BuildModelParameters(s.problem.aircraft, s.base.design);
+  const auto seeded = SeededDesignParameters(s.base.design);
+  const TrimSensitivity ts = TrimSensitivities(m, seeded, s.base.trim);
+  const std::vector<int> all = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(ClosedLoopLinearizationSensitivity(
+        m, seeded, s.base.trim, ts, all, 0, static_cast<int>(state.range(0))));
+  }
+}
+BENCHMARK(BM_LinearizationSensitivity)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
 
 }  // namespace
 }  // namespace rotorhq

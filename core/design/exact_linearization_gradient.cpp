@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <thread>
 
 #include "core/design/design_model.hpp"
 #include "core/design/exact_gradient.hpp"
@@ -91,6 +92,42 @@ LinearizationGradients ExactLinearizationGradients(
     return EvaluateConstraint(d, problem, probe);
   };
 
+  // Probes of the baseline's closed loop moved by +-h along each direction: the attitude holds
+  // (what the holds read), and with `with_modes` the modes too (for any other criterion of the
+  // linearization), made on first use, the directions over the threads.
+  std::vector<Evaluation> probes;
+  bool probes_have_modes = false;
+  double probe_worker_cpu = 0.0;
+  auto directional_probes = [&](bool with_modes) -> const std::vector<Evaluation>& {
+    if (!probes.empty() && (probes_have_modes || !with_modes)) return probes;
+    probes.assign(2 * nv, Evaluation{});
+    probes_have_modes = with_modes;
+    std::vector<double> cpu(2 * nv, 0.0);
+    const std::thread::id caller = std::this_thread::get_id();
+    ParallelFor(static_cast<int>(2 * nv), threads, [&](int k) {
+      const double c0 = ThreadCpuSeconds();
+      const auto kk = static_cast<std::size_t>(k);
+      const std::size_t c = kk / 2;
+      const double h = DirectionalStep(base.design, out.variables[c]) * (kk % 2 == 0 ? 1.0 : -1.0);
+      Evaluation& probe = probes[kk];
+      probe.design = base.design;
+      probe.trim = base.trim;
+      probe.linearization = base.linearization;
+      probe.linearization.closed_loop = Along(cl, ls.derivatives[c], h);
+      if (with_modes) {
+        ModeOptions mo;
+        mo.reference = &base.closed_loop_modes;
+        probe.closed_loop_modes = ComputeModes(probe.linearization.closed_loop, omega, mo);
+      }
+      const auto holds = AttitudeHolds(probe.linearization.closed_loop);
+      probe.roll_hold = holds[0];
+      probe.pitch_hold = holds[1];
+      if (std::this_thread::get_id() != caller) cpu[kk] = ThreadCpuSeconds() - c0;
+    });
+    for (double c : cpu) probe_worker_cpu += c;
+    return probes;
+  };
+
   for (std::size_t j = 0; j < nc; ++j) {
     const ConstraintDefinition& d = problem.constraints[j];
     if (d.gradient != ConstraintGradientPath::kLinearization &&
@@ -152,29 +189,15 @@ LinearizationGradients ExactLinearizationGradients(
       }
     } else {
       // The criterion differenced along the exact linearization (attitude holds and any other
-      // criterion of the linearization).
+      // criterion of the linearization), on probes made once for all such constraints.
+      const std::vector<Evaluation>& probes = directional_probes(d.kind != ConstraintKind::kAttitudeHold);
       bool known = true;
       for (std::size_t c = 0; c < nv && known; ++c) {
         const int i = out.variables[c];
-        const double h = DirectionalStep(base.design, i);
-        double v[2] = {0.0, 0.0};
-        for (int s = 0; s < 2; ++s) {
-          Evaluation probe;
-          probe.design = base.design;
-          probe.trim = base.trim;
-          probe.linearization = base.linearization;
-          probe.linearization.closed_loop = Along(cl, ls.derivatives[c], s == 0 ? h : -h);
-          ModeOptions mo;
-          mo.reference = &base.closed_loop_modes;
-          probe.closed_loop_modes = ComputeModes(probe.linearization.closed_loop, omega, mo);
-          const auto holds = AttitudeHolds(probe.linearization.closed_loop);
-          probe.roll_hold = holds[0];
-          probe.pitch_hold = holds[1];
-          const ConstraintValue cv = EvaluateConstraint(d, problem, probe);
-          known = known && cv.known;
-          v[s] = cv.value;
-        }
-        row[static_cast<std::size_t>(i)] = (v[0] - v[1]) / (2 * h);
+        const ConstraintValue vp = EvaluateConstraint(d, problem, probes[2 * c]);
+        const ConstraintValue vm = EvaluateConstraint(d, problem, probes[2 * c + 1]);
+        known = vp.known && vm.known;
+        row[static_cast<std::size_t>(i)] = (vp.value - vm.value) / (2 * DirectionalStep(base.design, i));
       }
       if (!known) {
         fail(fmt::format("{} is unknown along the linearization's derivative", b.name));
@@ -186,7 +209,7 @@ LinearizationGradients ExactLinearizationGradients(
   }
   out.ok = true;
   // The caller's CPU time, plus the other threads' share of the jets.
-  out.seconds = ThreadCpuSeconds() - t0 + ls.cpu_seconds - ls_caller_cpu;
+  out.seconds = ThreadCpuSeconds() - t0 + ls.cpu_seconds - ls_caller_cpu + probe_worker_cpu;
   return out;
 }
 
