@@ -32,26 +32,37 @@ TangentJet SeededTangent(double v, double dv, int seed) {
   return t;
 }
 
+// The inputs of one direction's pass as jets of jets: the design and the trim reference moving
+// along direction `direction` (-1: none), the states seeded (values) and moving with the trim,
+// the pilot's inputs seeded after them.
+struct TangentInputs {
+  DesignParametersT<TangentJet> design;
+  TrimReferenceT<TangentJet> reference;
+  StateVectorT<TangentJet> x;
+  PilotInputsT<TangentJet> pilot;
+  TangentInputs(const DesignParametersT<DesignJet>& d, const TrimResult& trim,
+                const TrimSensitivity& sensitivity, int direction) {
+    auto along = [direction](const DesignJet& a) {
+      return Tangent(a.value(), direction >= 0 ? a.derivatives()(direction) : 0.0);
+    };
+    design = MapDesignParameters<TangentJet>(d, along);
+    reference = MapReference<TangentJet>(sensitivity.Reference(trim), along);
+    for (int k = 0; k < kNumStates; ++k) {
+      x[k] = SeededTangent(trim.state[k],
+                           direction >= 0 ? sensitivity.state(k, direction) : 0.0, k);
+    }
+    auto seed = [](int axis) { return SeededTangent(0.0, 0.0, int{kNumStates} + axis); };
+    pilot = {seed(kLateral), seed(kLongitudinal), seed(kCollective), seed(kPedal)};
+  }
+};
+
 // One direction's pass: the averaged closed-loop derivatives and control outputs as jets of
 // jets, read into the matrices (value parts) and their derivatives (derivative parts).
 void DifferentiateAlong(const ModelParameters& m, const DesignParametersT<DesignJet>& design,
                         const TrimResult& trim, const TrimSensitivity& sensitivity, int direction,
                         int samples, LinearModel& value, LinearModel& derivative) {
-  auto along = [direction](const DesignJet& a) {
-    return Tangent(a.value(), direction >= 0 ? a.derivatives()(direction) : 0.0);
-  };
-  const DesignParametersT<TangentJet> d = MapDesignParameters<TangentJet>(design, along);
-  const TrimReferenceT<TangentJet> ref =
-      MapReference<TangentJet>(sensitivity.Reference(trim), along);
-  StateVectorT<TangentJet> x;
-  for (int k = 0; k < kNumStates; ++k)
-    x[k] = SeededTangent(trim.state[k], direction >= 0 ? sensitivity.state(k, direction) : 0.0, k);
-  PilotInputsT<TangentJet> pilot;
-  auto pilot_seed = [](int axis) { return SeededTangent(0.0, 0.0, int{kNumStates} + axis); };
-  pilot.lateral = pilot_seed(kLateral);
-  pilot.longitudinal = pilot_seed(kLongitudinal);
-  pilot.collective = pilot_seed(kCollective);
-  pilot.pedal = pilot_seed(kPedal);
+  const TangentInputs in(design, trim, sensitivity, direction);
+  const auto& [d, ref, x, pilot] = in;
 
   StateVectorT<TangentJet> f = StateVectorT<TangentJet>::Constant(Tangent(0.0, 0.0));
   for (int j = 0; j < samples; ++j) {
@@ -127,19 +138,10 @@ void ComposeWithFcs(const ModelParameters& m, const DesignParametersT<DesignJet>
   // The FCS along each direction (or none): U_x, U_p, S_x, S_p and their derivatives.
   const std::size_t passes = std::max<std::size_t>(directions.size(), 1);
   for (std::size_t k = 0; k < passes; ++k) {
-    const int dir = directions.empty() ? -1 : directions[k];
-    auto along = [dir](const DesignJet& a) {
-      return Tangent(a.value(), dir >= 0 ? a.derivatives()(dir) : 0.0);
-    };
-    const DesignParametersT<TangentJet> d = MapDesignParameters<TangentJet>(design, along);
-    const TrimReferenceT<TangentJet> ref =
-        MapReference<TangentJet>(sensitivity.Reference(trim), along);
-    StateVectorT<TangentJet> x;
-    for (int i = 0; i < n; ++i) x[i] = SeededTangent(trim.state[i], 0.0, i);
-    auto pilot_seed = [](int axis) { return SeededTangent(0.0, 0.0, int{kNumStates} + axis); };
-    const PilotInputsT<TangentJet> pilot = {pilot_seed(kLateral), pilot_seed(kLongitudinal),
-                                            pilot_seed(kCollective), pilot_seed(kPedal)};
-    const FcsOutputT<TangentJet> fcs = EvaluateFcsT<TangentJet>(m, d, ref, x, pilot);
+    // (An FCS-only direction does not move the trim: the states' derivatives are zero.)
+    const TangentInputs in(design, trim, sensitivity, directions.empty() ? -1 : directions[k]);
+    const FcsOutputT<TangentJet> fcs =
+        EvaluateFcsT<TangentJet>(m, in.design, in.reference, in.x, in.pilot);
     const std::array<const TangentJet*, kNumControls> u = {
         &fcs.controls.theta0, &fcs.controls.theta1c, &fcs.controls.theta1s, &fcs.controls.theta_tr};
     Eigen::MatrixXd Ux(kNumControls, n), Up(kNumControls, kNumPilotInputs), dUx = Ux, dUp = Up;
