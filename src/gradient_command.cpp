@@ -162,10 +162,19 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
     j["constraint"] = constraint;
     std::array<double, kNumDesignVariables> grad{};
     std::string how;  // for the text output
+    const ConstraintDefinition& def = p.constraints[index];
     const LinearizationGradients* lg = nullptr;
+    std::string chart_failure;  // why a quickness chart of another manoeuvre has no exact row
+    bool exact_chart = false;
     if (method == GradientMethod::kExact && path != ConstraintGradientPath::kFullEvaluation)
       lg = &set.ExactLinearization();
-    if (lg && lg->ok && lg->exact[index]) {
+    if (method == GradientMethod::kExact && def.kind == ConstraintKind::kQuickness)
+      exact_chart = ExactQuicknessChartRow(set, def, grad, chart_failure);
+    if (exact_chart) {
+      j["method"] = "exact";
+      how = "exact (forward sensitivities of the manoeuvre, the quickness terms at their extrema)";
+      j["method_detail"] = how;
+    } else if (lg && lg->ok && lg->exact[index]) {
       grad = lg->rows[index];
       j["method"] = "exact";
       j["method_detail"] = lg->method[index];
@@ -174,6 +183,8 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
       if (lg) {
         j["fallback"] = {{"from", "exact"},
                          {"reason", lg->ok ? lg->failure[index] : lg->message}};
+      } else if (!chart_failure.empty()) {
+        j["fallback"] = {{"from", "exact"}, {"reason", chart_failure}};
       }
       grad = ConstraintGradientByFiniteDifferences(set, constraint, &message);
       if (!message.empty()) {

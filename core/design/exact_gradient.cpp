@@ -109,7 +109,8 @@ ManeuverSensitivity SimulateManeuverSensitivity(const Problem& problem, const Ev
   // The exact Jacobian makes the sensitivities' corrector converge in fewer iterations than the
   // constant trim Jacobian does (measured: bench/core_bench, README "Exact gradients").
   so.exact_jacobian = true;
-  const std::vector<StepInput> inputs = {ManeuverInput(problem.settings.maneuvers, input)};
+  const std::vector<StepInput> inputs =
+      QuicknessManeuverInputs(problem.settings.maneuvers, input);
   // The directions in contiguous groups, one integration per group on its own thread: each also
   // integrates the state (cheap beside ten sensitivities), and since the steps are the state's the
   // groups follow one trajectory and their columns merge (checked; else one run does them all).
@@ -164,7 +165,7 @@ QuicknessSensitivity QuicknessDerivatives(const ManeuverSensitivity& run) {
     out.message = run.message;
     return out;
   }
-  const int att = run.input == kLateral ? kPhi : kTheta;
+  const int att = BandwidthLegOf(run.input).output;  // the axis's attitude (phi, theta, psi)
   const SimulationResult& sim = run.simulation;
   const double initial = sim.states(0, att);
   const hq::QuicknessResult q = hq::ComputeQuickness(sim.extrema[0], sim.extrema[1], initial);
@@ -296,6 +297,29 @@ QuicknessGradient ExactQuicknessGradient(PerturbationSet& set, const QuicknessLe
   }
   g.ok = true;
   return g;
+}
+
+bool ExactQuicknessChartRow(PerturbationSet& set, const ConstraintDefinition& d,
+                            std::array<double, kNumDesignVariables>& row, std::string& message) {
+  row = {};
+  if (d.kind != ConstraintKind::kQuickness || !d.chart_evaluation) {
+    message = fmt::format("{} is not a quickness chart constraint", d.id);
+    return false;
+  }
+  const ChartEvaluation& ce = set.baseline().*(d.chart_evaluation);
+  if (!ce.defined) return true;  // no point on the chart: no gradient, as the differences give
+  const ManeuverSensitivity& run = set.SensitivityRun(d.axis);
+  const QuicknessSensitivity qd = QuicknessDerivatives(run);
+  if (!qd.ok) {
+    message = fmt::format("{}: {}", d.id, qd.message);
+    return false;
+  }
+  for (std::size_t c = 0; c < run.variables.size(); ++c) {
+    const auto k = static_cast<Eigen::Index>(c);
+    row[static_cast<std::size_t>(run.variables[c])] =
+        ce.distance.dg_dx * qd.dx[k] + ce.distance.dg_dy * qd.dy[k];
+  }
+  return true;
 }
 
 }  // namespace rotorhq

@@ -43,7 +43,8 @@ struct ManeuverSensitivity {
   double worker_seconds = 0;    ///< of which on threads other than the caller's
 };
 
-/// Flies the manoeuvre of pilot axis `input` (kLateral or kLongitudinal) from the baseline's trim
+/// Flies the quickness manoeuvre of pilot axis `input` (kLateral, kLongitudinal: the attitude
+/// step; kPedal: the pedal pulse of the yaw quickness) from the baseline's trim
 /// with forward sensitivities along every design variable not in `skip`, the variables split over
 /// `threads` concurrent integrations (deterministic: the same groups every time; `seconds` counts
 /// every thread's CPU time).

@@ -240,6 +240,15 @@ QuicknessGradient QuicknessConstraintGradient(PerturbationSet& set, std::string_
 QuicknessGradient ExactQuicknessGradient(PerturbationSet& set, const QuicknessLeg& leg,
                                          QuicknessGradient g);
 
+/// The exact row of a quickness chart constraint whose gradient path is not kQuickness (the yaw
+/// quickness: a pedal pulse, kFullEvaluation): the set's sensitivity run of its axis's manoeuvre,
+/// the chart point's derivatives (QuicknessDerivatives) composed with the Level 1 boundary's
+/// dg/dx, dg/dy at the baseline point. False with `message` when it has none (not a quickness chart
+/// constraint, or the run or its quickness terms failed); an undefined baseline point gives a zero
+/// row, as differences do.
+bool ExactQuicknessChartRow(PerturbationSet& set, const ConstraintDefinition& d,
+                            std::array<double, kNumDesignVariables>& row, std::string& message);
+
 /// The chart point of a low-order/condensed model's response to the manoeuvre input, and how it was
 /// made.
 struct LowOrderPoint {

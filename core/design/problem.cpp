@@ -125,9 +125,14 @@ StepInput ManeuverInput(const ManeuverSettings& s, int axis) {
 }
 
 std::vector<WatchedSignal> QuicknessSignals(int axis) {
-  const bool roll = axis == kLateral;
-  return {WatchedSignal::State(roll ? kPhi : kTheta, kNumStates),
-          WatchedSignal::State(roll ? kP : kQ, kNumStates)};
+  const int attitude = axis == kLateral ? kPhi : axis == kPedal ? kPsi : kTheta;
+  const int rate = axis == kLateral ? kP : axis == kPedal ? kR : kQ;
+  return {WatchedSignal::State(attitude, kNumStates), WatchedSignal::State(rate, kNumStates)};
+}
+
+std::vector<StepInput> QuicknessManeuverInputs(const ManeuverSettings& s, int axis) {
+  if (axis == kPedal) return YawPulseInputs(s);
+  return {ManeuverInput(s, axis)};
 }
 
 SimulationOptions ManeuverSimulationOptions(const ManeuverSettings& s) {
@@ -513,7 +518,7 @@ Evaluation Evaluate(const Problem& problem, const Design& design, const Evaluate
   };
   if (extra & kYawPulse) {
     SimulationOptions o = ManeuverSimulationOptions(s.maneuvers);
-    o.watch = {WatchedSignal::State(kPsi, kNumStates), WatchedSignal::State(kR, kNumStates)};
+    o.watch = QuicknessSignals(kPedal);
     if (!simulate_extra(YawPulseInputs(s.maneuvers), o, 0.0, 0.5, "yaw pedal pulse",
                         ev.yaw.simulation)) {
       return finish();

@@ -322,9 +322,12 @@ hq::CouplingResult ManeuverCoupling(const SimulationResult& sim, const TrimResul
                                     int on_axis_state, int off_axis_state);
 
 /// The signals whose extrema give a manoeuvre's quickness (the attitude, then its body rate: phi, p
-/// for kLateral; theta, q for kLongitudinal), for SimulationOptions::watch and
+/// for kLateral; theta, q for kLongitudinal; psi, r for kPedal), for SimulationOptions::watch and
 /// hq::ComputeQuickness.
 std::vector<WatchedSignal> QuicknessSignals(int axis);
+/// The pilot's inputs of an axis's quickness manoeuvre: the attitude step (kLateral,
+/// kLongitudinal) or the pedal pulse (kPedal).
+std::vector<StepInput> QuicknessManeuverInputs(const ManeuverSettings& s, int axis);
 
 /// CVODE options of the manoeuvres: their duration, sample rate and relative tolerance.
 SimulationOptions ManeuverSimulationOptions(const ManeuverSettings& s);

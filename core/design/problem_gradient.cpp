@@ -203,11 +203,22 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
   pg.constraints.assign(registry.size(), {});
   pg.methods.assign(registry.size(), {});
   // The exact method's sensitivity runs (and the exact effort gradient's), both axes at once.
+  const bool both_exact =
+      roll_method == GradientMethod::kExact && pitch_method == GradientMethod::kExact;
+  // The optimized quickness charts flown as other manoeuvres (the yaw pulse): exact with `exact`.
+  std::vector<std::size_t> exact_charts;
+  for (std::size_t j = 0; j < registry.size() && both_exact; ++j) {
+    const ConstraintDefinition& d = registry[j];
+    if (d.kind == ConstraintKind::kQuickness && d.gradient != ConstraintGradientPath::kQuickness &&
+        IsOptimized(set.problem(), d))
+      exact_charts.push_back(j);
+  }
   std::vector<int> exact_axes;
   for (int input : {kLateral, kLongitudinal}) {
     const GradientMethod method = input == kLongitudinal ? pitch_method : roll_method;
     if (method == GradientMethod::kExact) exact_axes.push_back(input);
   }
+  for (std::size_t j : exact_charts) exact_axes.push_back(registry[j].axis);
   if (exact_axes.size() > 1) set.PrefetchSensitivityRuns(exact_axes);
   for (const ConstraintDefinition& d : registry) {
     if (d.gradient != ConstraintGradientPath::kQuickness || !IsOptimized(set.problem(), d))
@@ -237,8 +248,6 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
   }
   // With the exact method on both axes the nonlinear effort's gradient comes from the same
   // sensitivity runs (no perturbed manoeuvre at all).
-  const bool both_exact =
-      roll_method == GradientMethod::kExact && pitch_method == GradientMethod::kExact;
   const bool exact_effort = effort == EffortGradient::kNonlinear && both_exact;
   // And the linearization's constraints from the linearization's exact derivatives.
   std::vector<bool> done(registry.size(), false);
@@ -258,6 +267,15 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
         pg.fallbacks.push_back(
             {registry[j].id, "exact", lg.ok ? lg.failure[j] : lg.message});
       }
+    }
+  }
+  for (std::size_t j : exact_charts) {
+    std::string why;
+    if (ExactQuicknessChartRow(set, registry[j], pg.constraints[j], why)) {
+      pg.methods[j] = "exact";
+      done[j] = true;
+    } else {
+      pg.fallbacks.push_back({registry[j].id, "exact", why});
     }
   }
   if (!AddFiniteDifferenceGradients(set, pg, !exact_effort, effort == EffortGradient::kNonlinear,

@@ -139,8 +139,9 @@ std::vector<std::array<double, kNumDesignVariables>> CentralOfEvaluations(const 
 }
 
 TEST(ExactGradient, LinearizationConstraintsAgreeWithRichardsonCentralDifferences) {
-  const Problem& problem = B().problem;
-  const Evaluation& ev = B().ev;
+  // With the criteria beyond the paper's: the yaw bandwidth is one of the linearization's.
+  const Problem problem = testing::StandardProblem();
+  const Evaluation ev = Evaluate(problem, DefaultDesign());
   ASSERT_TRUE(ev.ok()) << ev.message;
   const LinearizationGradients lg = ExactLinearizationGradients(problem, ev, {});
   ASSERT_TRUE(lg.ok) << lg.message;
@@ -177,7 +178,45 @@ TEST(ExactGradient, LinearizationConstraintsAgreeWithRichardsonCentralDifference
           << d.id << ": " << DesignTable()[i].name << " (" << lg.method[j] << ")";
     }
   }
-  EXPECT_GE(checked, 10);
+  EXPECT_GE(checked, 14);  // 3 bandwidths, 9 stability constraints, 2 holds
+}
+
+TEST(ExactGradient, YawQuicknessAgreesWithRichardsonCentralDifferencesAtATightTolerance) {
+  // The yaw quickness's heading is still changing at the record's end, so its Delta_pk is an end
+  // value that carries the whole record's integration error: at the default tolerance its
+  // differences are noise (k_p's component: -9.3e-3, -1.1e-2, -8.7e-3 at steps 0.4 %, 0.1 %,
+  // 0.025 %, exact -8.0e-3). At 1e-11 they converge to the exact row.
+  Problem problem = testing::StandardProblem();
+  problem.settings.maneuvers.relative_tolerance = 1e-11;
+  const Evaluation ev = Evaluate(problem, DefaultDesign());
+  ASSERT_TRUE(ev.ok()) << ev.message;
+  const std::size_t j = problem.constraints.IndexOf(kYawQuickness);
+  PerturbationSet set(problem, ev, GradientOptions{});
+  std::array<double, kNumDesignVariables> row{};
+  std::string why;
+  ASSERT_TRUE(ExactQuicknessChartRow(set, problem.constraints[j], row, why)) << why;
+  auto central = [&](int i, double h) {
+    GradientOptions o;
+    o.relative_step = h;
+    PerturbationSet s(problem, ev, o);
+    const double step = s.Get(i, +1, false).step;
+    const double plus = s.FullEvaluation(s.Get(i, +1, false)).constraints[j].value;
+    const double minus = s.FullEvaluation(s.Get(i, -1, false)).constraints[j].value;
+    return (plus - minus) / (2 * step);
+  };
+  double largest = 0.0;
+  for (int i = 0; i < kNumDesignVariables; ++i)
+    largest = std::max(largest, std::abs(row[static_cast<std::size_t>(i)] * ev.design[i]));
+  // The significant components (|X dg/dX| >= 1 % of the largest: a_r, k_r, k_zeta).
+  int significant = 0;
+  for (int i = 0; i < kNumDesignVariables; ++i) {
+    const double exact = row[static_cast<std::size_t>(i)];
+    if (std::abs(exact * ev.design[i]) < 0.01 * largest) continue;
+    ++significant;
+    const double ref = (4.0 * central(i, 2e-3) - central(i, 4e-3)) / 3.0;
+    EXPECT_NEAR(exact, ref, 1e-4 * std::abs(ref)) << DesignTable()[static_cast<std::size_t>(i)].name;
+  }
+  EXPECT_GE(significant, 3);
 }
 
 }  // namespace
