@@ -498,10 +498,7 @@ SimulationResult SimulateNonlinear(const ModelParameters& m, const TrimResult& t
       res.outputs.row(i) << f.controls.theta0, f.controls.theta1c, f.controls.theta1s,
           f.controls.theta_tr;
       res.inputs.row(i) << p.lateral, p.longitudinal, p.collective, p.pedal;
-      if (S != nullptr && seeds) {
-        res.state_sensitivities.push_back(*S);
-        res.output_sensitivities.push_back(seeds->Controls(m, y, *S, p));
-      }
+      if (S != nullptr && seeds) res.output_sensitivities.push_back(seeds->Controls(m, y, *S, p));
     };
     auto u_at = [&](double t) {
       const PilotInputs p = pilot_at(t);

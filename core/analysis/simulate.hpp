@@ -50,7 +50,8 @@ struct SimulationOptions {
   /// inputs.
   std::vector<WatchedSignal> watch;
   /// Nonlinear model: give CVODE the exact Jacobian of the closed loop (automatic differentiation
-  /// of the right-hand side, core/model/scalar.hpp) instead of the constant trim Jacobian.
+  /// of the right-hand side, core/model/scalar.hpp) instead of the constant trim Jacobian; a
+  /// trim_jacobian passed to SimulateNonlinear is then not used.
   bool exact_jacobian = false;
   void Validate() const;
 };
@@ -88,9 +89,9 @@ struct SimulationResult {
       outputs;  ///< samples x outputs (linear: y = Cx + Du; nonlinear: the 4 controls, rad)
   Eigen::MatrixXd inputs;              ///< samples x inputs (nonlinear: the 4 pilot inputs)
   std::vector<SignalExtrema> extrema;  ///< one per SimulationOptions::watch entry, when ok
-  /// Sensitivity runs only, per sample: d states / d direction (states x directions) and d outputs
-  /// / d direction (the 4 controls x directions).
-  std::vector<Eigen::MatrixXd> state_sensitivities, output_sensitivities;
+  /// Sensitivity runs only, per sample: d outputs / d direction (the 4 controls x directions; the
+  /// states' sensitivities are kept only where they are read, at the watched extrema and ends).
+  std::vector<Eigen::MatrixXd> output_sensitivities;
   long steps = 0;
   long rhs_evaluations = 0;
   long sensitivity_rhs_evaluations = 0;

@@ -73,10 +73,8 @@ SimulationResult MergeGroups(std::vector<SimulationResult> groups) {
       for (std::size_t k = 0; k < e.extrema.size(); ++k)
         AppendColumns(e.extrema[k].value_sensitivity, f.extrema[k].value_sensitivity);
     }
-    for (std::size_t k = 0; k < out.state_sensitivities.size(); ++k) {
-      AppendColumns(out.state_sensitivities[k], r.state_sensitivities[k]);
+    for (std::size_t k = 0; k < out.output_sensitivities.size(); ++k)
       AppendColumns(out.output_sensitivities[k], r.output_sensitivities[k]);
-    }
     out.sensitivity_rhs_evaluations += r.sensitivity_rhs_evaluations;
   }
   return out;
