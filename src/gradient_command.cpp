@@ -86,6 +86,7 @@ Json QuicknessGradientToJson(const QuicknessGradient& g, const Design& d,
   Json j;
   j["method"] = std::string(ToString(g.method));
   j["method_description"] = std::string(Describe(g.method));
+  j["method_detail"] = std::string(Describe(g.method));  // as the other constraints' records say
   j["constraint"] = g.constraint;
   j["ok"] = g.ok;
   if (!g.message.empty()) j["message"] = g.message;
@@ -109,7 +110,7 @@ Json QuicknessGradientToJson(const QuicknessGradient& g, const Design& d,
     cj["relative"] = c.value * d[c.variable];
     cj["seconds"] = c.method_seconds;
     cj["seconds_including_linearization"] = c.seconds_including_linearization();
-    cj["step"] = c.step;
+    if (g.method != GradientMethod::kExact) cj["step"] = c.step;  // exact takes no step
     cj["dx_dX"] = c.dx;
     cj["dy_dX"] = c.dy;
     cj["ok"] = c.ok;
@@ -185,6 +186,11 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
                          {"reason", lg->ok ? lg->failure[index] : lg->message}};
       } else if (!chart_failure.empty()) {
         j["fallback"] = {{"from", "exact"}, {"reason", chart_failure}};
+      } else if (method == GradientMethod::kExact) {
+        j["fallback"] = {{"from", "exact"},
+                         {"reason", fmt::format("{} has no exact gradient: it is differenced over "
+                                                "whole evaluations of the perturbed designs",
+                                                constraint)}};
       }
       grad = ConstraintGradientByFiniteDifferences(set, constraint, &message);
       if (!message.empty()) {
@@ -230,13 +236,16 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
     Json j = QuicknessGradientToJson(g, c.design(), go);
     if (IsTransferFunctionFit(g.method))
       j["fit_weighting"] = std::string(ToString(go.fit.weighting));
-    j["relative_step"] = go.relative_step;
+    if (method != GradientMethod::kExact) j["relative_step"] = go.relative_step;
     j["case"] = c.label;
     fmt::print("{}\n", j.dump(2));
     return g.ok ? kExitOk : kExitNumerical;
   }
-  fmt::print("Gradient of the {} constraint by {} ({}), {} at {:.2g} % steps\n", constraint,
-             ToString(method), Describe(method), c.label, 100 * go.relative_step);
+  fmt::print("Gradient of the {} constraint by {} ({}), {}{}\n", constraint, ToString(method),
+             Describe(method), c.label,
+             method == GradientMethod::kExact
+                 ? std::string(" (no step)")
+                 : fmt::format(" at {:.2g} % steps", 100 * go.relative_step));
   fmt::print(
       "  baseline g = {:+.5f}; chart point ({:.3f} deg, {:.4f} 1/s); Eq. (4) terms dg/dx = {:+.4f} "
       "1/rad, dg/dy = {:+.4f} s (foot on the {})\n",

@@ -376,6 +376,14 @@ std::array<double, kNumDesignVariables> PhaseObjectiveGradient(const ProblemGrad
 /// constraints take their exact rows (ExactLinearizationGradients; one that has none is differenced
 /// and listed in `fallbacks`), so that no perturbed design is trimmed unless a constraint of
 /// another path is optimized; an exact quickness gradient that fails falls back to full.
+/// How ComputeProblemGradient differentiates constraint `d` with these quickness methods, as a
+/// short label (the workbench's grad column): the axis's method for the roll and pitch quickness;
+/// "exact" for the linearization's constraints and the yaw quickness when both methods are kExact;
+/// else "fd" (finite differences of the perturbed designs). A fallback at run time is the
+/// record's, not this label's.
+std::string_view PlannedGradientLabel(const ConstraintDefinition& d, GradientMethod roll_method,
+                                      GradientMethod pitch_method);
+
 ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll_method,
                                        GradientMethod pitch_method,
                                        EffortGradient effort = EffortGradient::kNonlinear);

@@ -192,6 +192,18 @@ std::array<double, kNumDesignVariables> PhaseObjectiveGradient(const ProblemGrad
   return out;
 }
 
+std::string_view PlannedGradientLabel(const ConstraintDefinition& d, GradientMethod roll_method,
+                                      GradientMethod pitch_method) {
+  using Path = ConstraintGradientPath;
+  if (d.gradient == Path::kQuickness)
+    return ToString(d.axis == kLongitudinal ? pitch_method : roll_method);
+  const bool both_exact =
+      roll_method == GradientMethod::kExact && pitch_method == GradientMethod::kExact;
+  const bool exact_path = d.gradient == Path::kLinearization || d.gradient == Path::kBandwidthChart ||
+                          (d.kind == ConstraintKind::kQuickness && d.chart_evaluation);
+  return both_exact && exact_path ? std::string_view("exact") : std::string_view("fd");
+}
+
 ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll_method,
                                        GradientMethod pitch_method, EffortGradient effort) {
   const auto t0 = std::chrono::steady_clock::now();

@@ -128,5 +128,34 @@ TEST(ConstraintFallback, RowsShowTheFallbackOfTheRecord) {
   }
 }
 
+// With the exact method on both axes the linearization's rows are exact too (the grad column says
+// so, not "fd"); with any other method they are differenced; an exact row that fell back says "fd*".
+TEST(ConstraintFallback, RowsSayWhichRowsTheExactMethodDifferentiatesExactly) {
+  const Evaluation ev = *testing::DefaultEvaluation();
+  Problem p;
+  p.charts = testing::BuiltInCharts();
+  OptimizerSettings st;
+  st.roll_quickness_gradient = st.pitch_quickness_gradient = GradientMethod::kExact;
+  auto row = [&](const std::vector<ConstraintRow>& rows, std::string_view id) {
+    return rows[DefaultConstraints().IndexOf(id)];
+  };
+  const auto exact = ConstraintRows(p, ev, st);
+  for (std::string_view id : {kRollQuickness, kRollBandwidth, kLagRegressiveStability,
+                              kClosedLoopStability, kPitchAttitudeHold})
+    EXPECT_EQ(row(exact, id).gradient, "exact") << id;
+  st.pitch_quickness_gradient = GradientMethod::kFull;
+  const auto mixed = ConstraintRows(p, ev, st);
+  EXPECT_EQ(row(mixed, kRollBandwidth).gradient, "fd");
+  EXPECT_EQ(row(mixed, kPitchQuickness).gradient, "full");
+  st.pitch_quickness_gradient = GradientMethod::kExact;
+  IterationRecord rec;
+  rec.fallbacks.push_back({std::string(kRollBandwidth), "exact", "the phase is stationary"});
+  const auto fell = ConstraintRows(p, ev, st, &rec);
+  EXPECT_EQ(row(fell, kRollBandwidth).gradient, "fd*");
+  EXPECT_NE(row(fell, kRollBandwidth).detail.find("exact failed, finite differences used"),
+            std::string::npos)
+      << row(fell, kRollBandwidth).detail;
+}
+
 }  // namespace
 }  // namespace rotorhq::ui

@@ -177,7 +177,9 @@ void Controller::HandleKey(const Key& key) {
       const auto next = static_cast<GradientMethod>(
           (cur + (key.ch == U'g' ? 1 : kNumGradientMethods - 1)) % kNumGradientMethods);
       wb_->SetGradientMethod(next);
-      Info(fmt::format("quickness gradients: {} ({})", ToString(next), rotorhq::Describe(next)));
+      Info(fmt::format("{}: {} ({})",
+                       next == GradientMethod::kExact ? "gradients" : "quickness gradients",
+                       ToString(next), rotorhq::Describe(next)));
       return;
     }
     case U'a':

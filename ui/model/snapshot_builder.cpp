@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/design/gradient.hpp"
 #include "core/hq/normalize.hpp"
 #include "core/model/controls.hpp"
 #include "core/model/state.hpp"
@@ -180,23 +181,26 @@ std::vector<ConstraintRow> ConstraintRows(const Problem& problem, const Evaluati
     r.on = def ? IsOn(*def, problem.settings.constraints) : c.on;
     r.level = c.level;
     r.detail = c.detail;
+    // How the optimizer differentiates this row: the roll and pitch quickness by their methods,
+    // with `exact` the linearization's rows and the yaw quickness exactly too, the rest by finite
+    // differences; a fallback of the step to this design is marked with '*'.
+    const std::string_view planned =
+        def ? PlannedGradientLabel(*def, settings.roll_quickness_gradient,
+                                   settings.pitch_quickness_gradient)
+            : std::string_view("fd");
+    r.gradient.assign(planned);
+    if (record) {
+      for (const GradientFallback& f : record->fallbacks) {
+        if (f.constraint != c.name) continue;
+        const bool quickness = def && def->gradient == ConstraintGradientPath::kQuickness;
+        // The step to this design took the full gradient (quickness) or differences here.
+        r.gradient = quickness ? "full*" : "fd*";
+        r.fallback = fmt::format("* {} failed, {} used: {}", f.method,
+                                 quickness ? "full gradient" : "finite differences", f.reason);
+      }
+    }
     if (kind == ConstraintKind::kQuickness || kind == ConstraintKind::kBandwidth) {
       r.unit = std::string(1, '-');  // (not = "-": GCC 12 -O3 warns falsely, -Wrestrict, PR105329)
-      const GradientMethod gm = def && def->axis == kLongitudinal
-                                    ? settings.pitch_quickness_gradient
-                                    : settings.roll_quickness_gradient;
-      // Only the roll and pitch quickness take the quickness methods; the rest are finite
-      // differences (of the linearization for bandwidths, of whole evaluations for yaw quickness).
-      const bool by_method = def && def->gradient == ConstraintGradientPath::kQuickness;
-      r.gradient.assign(by_method ? ToString(gm) : std::string_view("fd"));
-      if (record && kind == ConstraintKind::kQuickness) {
-        for (const GradientFallback& f : record->fallbacks) {
-          if (f.constraint != c.name) continue;
-          // The step to this design took the full gradient here: the low-order one failed.
-          r.gradient = "full*";
-          r.fallback = fmt::format("* {} failed, full gradient used: {}", f.method, f.reason);
-        }
-      }
       const ChartEvaluation* found = FindChartEvaluation(problem, ev, c.name);
       if (!found || !found->defined) {
         r.value_text = "undefined";
@@ -216,7 +220,6 @@ std::vector<ConstraintRow> ConstraintRows(const Problem& problem, const Evaluati
       }
     } else if (kind == ConstraintKind::kAttitudeHold) {
       r.unit = std::string(1, '-');
-      r.gradient.assign("fd");
       const hq::AttitudeHoldResult& h =
           def && def->axis == kLongitudinal ? ev.pitch_hold : ev.roll_hold;
       r.value_text = h.t_reach_s ? fmt::format("{}-{} % held", FormatFixed(100.0 * h.min_ratio, 0),
@@ -224,24 +227,20 @@ std::vector<ConstraintRow> ConstraintRows(const Problem& problem, const Evaluati
                                  : std::string("not reached");
     } else if (kind == ConstraintKind::kHeave) {
       r.unit = std::string(1, '-');
-      r.gradient.assign("fd");
       r.value_text = ev.heave.ok()
                          ? fmt::format("T {} s, τ {} s", FormatFixed(ev.heave.t_hdot1_s, 2),
                                        FormatFixed(ev.heave.tau_heq_s, 2))
                          : std::string("fit not valid");
     } else if (kind == ConstraintKind::kCoupling) {
       r.unit = std::string(1, '-');
-      r.gradient.assign("fd");
       const hq::CouplingResult& k =
           def && def->axis == kLongitudinal ? ev.roll_due_to_pitch : ev.pitch_due_to_roll;
       r.value_text = k.ratio ? fmt::format("ratio {}", FormatFixed(*k.ratio, 3)) : "undefined";
     } else if (kind == ConstraintKind::kCustom) {
       r.unit = std::string(1, '-');
-      r.gradient.assign("fd");
       r.value_text = c.known ? FormatFixed(c.value, 3) : "unknown";
     } else {
       r.unit = "1/s";
-      r.gradient.assign("fd");
       const double margin = kind == ConstraintKind::kRotorStability
                                 ? problem.settings.constraints.rotor_stability_margin_per_s
                                 : problem.settings.constraints.closed_loop_margin_per_s;

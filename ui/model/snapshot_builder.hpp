@@ -64,7 +64,8 @@ std::vector<DesignRow> DesignRows(const Workbench& wb, const Design& shown, cons
 
 /// The constraint rows of an evaluation. `record`, when given, is the history record of the design
 /// shown: a quickness constraint whose gradient fell back from its low-order method to `full` in
-/// the step that produced it (IterationRecord::fallbacks) shows "full*" and the reason.
+/// the step that produced it (IterationRecord::fallbacks) shows "full*" (a quickness row) or "fd*"
+/// (an exact row that was differenced) and the reason.
 std::vector<ConstraintRow> ConstraintRows(const Problem& problem, const Evaluation& ev,
                                           const OptimizerSettings& settings,
                                           const IterationRecord* record = nullptr);
