@@ -92,12 +92,22 @@ TEST(ConstraintUnknown, PanelShowsItAsUnknownAndKeepsItInView) {
 // A quickness gradient that fell back from its low-order method to `full` in the step to the design
 // shown: the row's gradient column says "full*" and its detail the reason; other rows, and rows of
 // a record without fallbacks, are as before.
-TEST(ConstraintFallback, RowsShowTheFallbackOfTheRecord) {
-  const Evaluation ev = *testing::DefaultEvaluation();
+// The default problem with the built-in charts, and optimizer settings with `method` on both axes.
+Problem ChartedProblem() {
   Problem p;
   p.charts = testing::BuiltInCharts();
+  return p;
+}
+OptimizerSettings BothAxes(GradientMethod method) {
   OptimizerSettings st;
-  st.roll_quickness_gradient = st.pitch_quickness_gradient = GradientMethod::kSs4;
+  st.roll_quickness_gradient = st.pitch_quickness_gradient = method;
+  return st;
+}
+
+TEST(ConstraintFallback, RowsShowTheFallbackOfTheRecord) {
+  const Evaluation ev = *testing::DefaultEvaluation();
+  const Problem p = ChartedProblem();
+  const OptimizerSettings st = BothAxes(GradientMethod::kSs4);
   IterationRecord rec;
   rec.fallbacks.push_back(
       {"roll quickness", "ss4", "the baseline low-order model fails the accuracy guard"});
@@ -132,10 +142,8 @@ TEST(ConstraintFallback, RowsShowTheFallbackOfTheRecord) {
 // so, not "fd"); with any other method they are differenced; an exact row that fell back says "fd*".
 TEST(ConstraintFallback, RowsSayWhichRowsTheExactMethodDifferentiatesExactly) {
   const Evaluation ev = *testing::DefaultEvaluation();
-  Problem p;
-  p.charts = testing::BuiltInCharts();
-  OptimizerSettings st;
-  st.roll_quickness_gradient = st.pitch_quickness_gradient = GradientMethod::kExact;
+  const Problem p = ChartedProblem();
+  OptimizerSettings st = BothAxes(GradientMethod::kExact);
   auto row = [&](const std::vector<ConstraintRow>& rows, std::string_view id) {
     return rows[DefaultConstraints().IndexOf(id)];
   };
