@@ -217,20 +217,23 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
   // The exact method's sensitivity runs (and the exact effort gradient's), both axes at once.
   const bool both_exact =
       roll_method == GradientMethod::kExact && pitch_method == GradientMethod::kExact;
-  // The optimized quickness charts flown as other manoeuvres (the yaw pulse): exact with `exact`.
-  std::vector<std::size_t> exact_charts;
-  for (std::size_t j = 0; j < registry.size() && both_exact; ++j) {
+  // The optimized rows outside the quickness path that are exact (PlannedGradientLabel's rule):
+  // the linearization's, and quickness charts flown as other manoeuvres (the yaw pulse).
+  std::vector<std::size_t> exact_rows;
+  for (std::size_t j = 0; j < registry.size(); ++j) {
     const ConstraintDefinition& d = registry[j];
-    if (d.kind == ConstraintKind::kQuickness && d.gradient != ConstraintGradientPath::kQuickness &&
-        IsOptimized(set.problem(), d))
-      exact_charts.push_back(j);
+    if (d.gradient != ConstraintGradientPath::kQuickness && IsOptimized(set.problem(), d) &&
+        PlannedGradientLabel(d, roll_method, pitch_method) == "exact")
+      exact_rows.push_back(j);
   }
+  auto is_chart = [&](std::size_t j) { return registry[j].kind == ConstraintKind::kQuickness; };
   std::vector<int> exact_axes;
   for (int input : {kLateral, kLongitudinal}) {
     const GradientMethod method = input == kLongitudinal ? pitch_method : roll_method;
     if (method == GradientMethod::kExact) exact_axes.push_back(input);
   }
-  for (std::size_t j : exact_charts) exact_axes.push_back(registry[j].axis);
+  for (std::size_t j : exact_rows)
+    if (is_chart(j)) exact_axes.push_back(registry[j].axis);
   if (exact_axes.size() > 1) set.PrefetchSensitivityRuns(exact_axes);
   for (const ConstraintDefinition& d : registry) {
     if (d.gradient != ConstraintGradientPath::kQuickness || !IsOptimized(set.problem(), d))
@@ -261,31 +264,21 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
   // With the exact method on both axes the nonlinear effort's gradient comes from the same
   // sensitivity runs (no perturbed manoeuvre at all).
   const bool exact_effort = effort == EffortGradient::kNonlinear && both_exact;
-  // And the linearization's constraints from the linearization's exact derivatives.
+  // And those exact rows: the linearization's from its exact derivatives, the charts from their
+  // sensitivity runs; one that has none is differenced below and listed as a fallback.
   std::vector<bool> done(registry.size(), false);
-  if (both_exact) {
-    const LinearizationGradients& lg = set.ExactLinearization();
-    for (std::size_t j = 0; j < registry.size(); ++j) {
-      const ConstraintGradientPath path = registry[j].gradient;
-      if (!IsOptimized(set.problem(), registry[j]) ||
-          (path != ConstraintGradientPath::kLinearization &&
-           path != ConstraintGradientPath::kBandwidthChart))
-        continue;
-      if (lg.ok && lg.exact[j]) {
-        pg.constraints[j] = lg.rows[j];
-        pg.methods[j] = "exact";
-        done[j] = true;
-      } else if (!lg.ok || !lg.failure[j].empty()) {
-        pg.fallbacks.push_back(
-            {registry[j].id, "exact", lg.ok ? lg.failure[j] : lg.message});
-      }
-    }
-  }
-  for (std::size_t j : exact_charts) {
+  for (std::size_t j : exact_rows) {
     std::string why;
-    if (ExactQuicknessChartRow(set, registry[j], pg.constraints[j], why)) {
+    if (is_chart(j)) {
+      done[j] = ExactQuicknessChartRow(set, registry[j], pg.constraints[j], why);
+    } else {
+      const LinearizationGradients& lg = set.ExactLinearization();
+      done[j] = lg.ok && lg.exact[j];
+      if (done[j]) pg.constraints[j] = lg.rows[j];
+      why = lg.ok ? lg.failure[j] : lg.message;
+    }
+    if (done[j]) {
       pg.methods[j] = "exact";
-      done[j] = true;
     } else {
       pg.fallbacks.push_back({registry[j].id, "exact", why});
     }
