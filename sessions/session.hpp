@@ -23,6 +23,8 @@
 ///                  "control_effort_deg2_s": ...,
 ///                  "constraints": {"roll quickness": -0.23, ...}, ...}],
 ///     "notes": "...",
+///     "studies": [{"name": "...", "kind": "grid", "variables": [...], "csv": "...",
+///                  "summary": {...}}],   // optional; README "Trade studies"
 ///     "view": {...} }                      // opaque, owned by the workbench
 /// A record's "constraints" maps each constraint's id (its name, ConstraintNames()) to its value g,
 /// in evaluation order (the order is kept on reading); a design that could not be evaluated has an
@@ -64,6 +66,7 @@
 #include "core/hq/chart_set.hpp"
 #include "core/model/aircraft.hpp"
 #include "core/optimize/settings.hpp"
+#include "core/optimize/study.hpp"
 #include "sessions/json_document.hpp"
 
 namespace rotorhq::sessions {
@@ -94,6 +97,15 @@ struct SessionError : FileError {
   std::string problem;
 };
 
+/// A study the session describes (core/optimize/study.hpp): its description, and what its last run
+/// found (a JSON object written by sessions/study_file.hpp's StudySummary; empty before any run).
+/// The rows are in the study's CSV (spec.csv, relative to the session file's folder), not here.
+struct SessionStudy {
+  StudySpec spec;
+  nlohmann::json summary = nlohmann::json::object();
+  bool operator==(const SessionStudy&) const = default;
+};
+
 /// Everything needed to resume: a plain value type (copy it to snapshot; compare with ==). Start
 /// from MakePreset(): a default-constructed Session has an all-zero design, which the model cannot
 /// use. The document's "format" and "version" are not members: a Session in memory is always
@@ -116,6 +128,8 @@ struct Session {
   /// records by their index here). Numbers must be finite and within kMaxResultMagnitude.
   std::vector<IterationRecord> history;
   std::string notes;  ///< the user's notes (UTF-8, any length)
+  /// The trade studies (`rotorhq study`), in the order they were added; names are unique.
+  std::vector<SessionStudy> studies;
   /// The workbench's view state, an object whose contents the workbench defines; kept as it is.
   nlohmann::json view = nlohmann::json::object();
 

@@ -146,6 +146,8 @@ void ReadValue(const Reader& r, const Pointer& p, std::vector<ConstraintSample>&
 void ReadValue(const Reader& r, const Pointer& p, std::vector<GradientFallback>& f, const Limits&);
 void ReadValue(const Reader& r, const Pointer& p, std::vector<IterationRecord>& h, const Limits&);
 void ReadValue(const Reader& r, const Pointer& p, Json& view, const Limits&);
+void ReadValue(const Reader& r, const Pointer& p, std::vector<SessionStudy>& studies,
+               const Limits&);
 void ReadValue(const Reader& r, const Pointer& p, std::optional<ProblemSettings>& problem,
                const Limits&);
 void ReadValue(const Reader& r, const Pointer& p, ConstraintClasses& classes, const Limits&);
@@ -432,6 +434,103 @@ void ReadValue(const Reader& r, const Pointer& p, Json& view, const Limits&) {
   view = v;
 }
 
+// The studies (README "Trade studies"): the keys each kind has; ValidateStudy's checks in
+// Check(Session), which knows the bounds.
+void ReadValue(const Reader& r, const Pointer& p, std::vector<SessionStudy>& studies,
+               const Limits&) {
+  const Json& list = r.At(p);
+  if (!list.is_array()) {
+    r.Fail(p, fmt::format("must be an array of studies, not {}", JsonTypeName(list)));
+  }
+  if (list.size() > 1000) r.Fail(p, "has more than 1000 studies");
+  studies.assign(list.size(), {});
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const Pointer at = p / i;
+    if (!r.At(at).is_object()) {
+      r.Fail(at, fmt::format("must be an object (a study), not {}", JsonTypeName(r.At(at))));
+    }
+    StudySpec& spec = studies[i].spec;
+    const std::string kind = r.Has(at, "kind") ? r.String(at / "kind") : "";
+    const auto k = ParseStudyKind(kind);
+    if (!k) {
+      r.Fail(r.Has(at, "kind") ? at / "kind" : at,
+             fmt::format("{} (expected one of: grid, lhs, montecarlo, multistart)",
+                         r.Has(at, "kind") ? fmt::format("unknown kind \"{}\"", kind)
+                                           : std::string("the required key \"kind\" is missing")));
+    }
+    spec.kind = *k;
+    std::vector<std::string_view> required = {"name", "kind", "csv"};
+    std::vector<std::string_view> optional = {"summary"};
+    required.push_back(spec.kind == StudyKind::kMonteCarlo ? "parameters" : "variables");
+    if (spec.kind != StudyKind::kGrid) {
+      required.push_back("points");
+      optional.push_back("seed");
+    }
+    if (spec.kind == StudyKind::kMultistart) optional.push_back("max_iterations");
+    r.Object(at, required, optional);
+    spec.name = r.String(at / "name");
+    spec.csv = r.String(at / "csv");
+    if (spec.kind != StudyKind::kGrid) {
+      spec.points = static_cast<int>(r.Integer(at / "points", 1, kMaxStudyPoints));
+      if (r.Has(at, "seed")) {
+        spec.seed = static_cast<std::uint64_t>(r.Integer(at / "seed", 0, (1LL << 53)));
+      }
+    }
+    if (r.Has(at, "max_iterations")) {
+      spec.max_iterations = static_cast<int>(r.Integer(at / "max_iterations", 1, 1000));
+    }
+    const char* items = spec.kind == StudyKind::kMonteCarlo ? "parameters" : "variables";
+    const Json& entries = r.At(at / items);
+    if (!entries.is_array()) {
+      r.Fail(at / items, fmt::format("must be an array, not {}", JsonTypeName(entries)));
+    }
+    for (std::size_t j = 0; j < entries.size(); ++j) {
+      const Pointer e = at / items / j;
+      if (spec.kind != StudyKind::kMonteCarlo) {
+        const bool grid = spec.kind == StudyKind::kGrid;
+        r.Object(e, grid ? std::vector<std::string_view>{"name", "lower", "upper", "count"}
+                         : std::vector<std::string_view>{"name", "lower", "upper"});
+        StudyVariable v;
+        v.name = r.String(e / "name");
+        v.lower = r.Number(e / "lower", kMaxParameterMagnitude);
+        v.upper = r.Number(e / "upper", kMaxParameterMagnitude);
+        if (grid) v.count = static_cast<int>(r.Integer(e / "count", 2, 10000));
+        spec.variables.push_back(v);
+        continue;
+      }
+      if (!r.At(e).is_object()) r.Fail(e, "must be an object (a parameter and its distribution)");
+      const std::string dist = r.Has(e, "distribution") ? r.String(e / "distribution") : "";
+      const auto d = ParseDistribution(dist);
+      if (!d) {
+        r.Fail(r.Has(e, "distribution") ? e / "distribution" : e,
+               fmt::format("{} (expected normal, with mean and sd, or uniform, with lower and upper)",
+                           r.Has(e, "distribution")
+                               ? fmt::format("unknown distribution \"{}\"", dist)
+                               : std::string("the required key \"distribution\" is missing")));
+      }
+      const bool normal = *d == Distribution::kNormal;
+      const char* ka = normal ? "mean" : "lower";
+      const char* kb = normal ? "sd" : "upper";
+      r.Object(e, {"name", "distribution", ka, kb});
+      StudyParameter q;
+      q.name = r.String(e / "name");
+      q.distribution = *d;
+      q.a = r.Number(e / ka, kMaxParameterMagnitude);
+      q.b = r.Number(e / kb, kMaxParameterMagnitude);
+      spec.parameters.push_back(q);
+    }
+    if (r.Has(at, "summary")) {
+      const Json& summary = r.At(at / "summary");
+      if (!summary.is_object()) {
+        r.Fail(at / "summary", fmt::format("must be an object (what the study's last run found), "
+                                           "not {}",
+                                           JsonTypeName(summary)));
+      }
+      studies[i].summary = summary;
+    }
+  }
+}
+
 // A state's problem settings (present only in state lines that carry them).
 void ReadValue(const Reader& r, const Pointer& p, std::optional<ProblemSettings>& problem,
                const Limits&) {
@@ -472,6 +571,35 @@ void Check(const Reader& r, const Pointer& p, const Session& s) {
         const auto k = static_cast<std::size_t>(i);
         return 0.5 * (bounds.lower[k] + bounds.upper[k]);
       }));
+  for (std::size_t i = 0; i < s.studies.size(); ++i) {
+    const Pointer at = p / "studies" / i;
+    for (std::size_t j = 0; j < i; ++j) {
+      if (s.studies[j].spec.name == s.studies[i].spec.name) {
+        r.Fail(at / "name", fmt::format("the study name \"{}\" is used twice", s.studies[i].spec.name));
+      }
+    }
+    try {
+      ValidateStudy(s.studies[i].spec, bounds);
+    } catch (const std::invalid_argument& e) {
+      // "variables[1].count: must be ..." names a place within the study: point at it.
+      const std::string message = e.what();
+      const auto colon = message.find(": ");
+      Pointer place = at;
+      if (colon != std::string::npos) {
+        std::string token;
+        for (char ch : message.substr(0, colon) + ".") {
+          if (ch == '.' || ch == '[' || ch == ']') {
+            if (!token.empty()) place /= token;
+            token.clear();
+          } else {
+            token += ch;
+          }
+        }
+      }
+      const bool found = colon != std::string::npos && r.At(Pointer()).contains(place);
+      r.Fail(found ? place : at, found ? message.substr(colon + 2) : message);
+    }
+  }
   if (!s.spec_file) {
     if (const auto problem =
             ChartProblem(s.problem.constraints, BuiltInCharts(), "the built-in specification")) {

@@ -250,6 +250,7 @@ void Describe(A& a, S& s) {
   a.Object("optimizer", s.optimizer);
   a.Field("history", s.history);
   a.Optional("notes", s.notes);
+  a.Optional("studies", s.studies);  // written only when not empty
   a.Optional("view", s.view);
 }
 

@@ -90,6 +90,44 @@ OrderedJson ToJson(const std::vector<ConstraintSample>& g) {
   return j;
 }
 
+// The studies: kind-specific keys (a grid's counts, a Monte Carlo parameter's mean and sd or
+// lower and upper), hence by hand rather than by a description.
+OrderedJson ToJson(const std::vector<SessionStudy>& studies) {
+  OrderedJson list = OrderedJson::array();
+  for (std::size_t i = 0; i < studies.size(); ++i) {
+    const StudySpec& spec = studies[i].spec;
+    OrderedJson j = OrderedJson::object();
+    j["name"] = spec.name;
+    j["kind"] = std::string(ToString(spec.kind));
+    if (spec.kind != StudyKind::kMonteCarlo) {
+      j["variables"] = OrderedJson::array();
+      for (const StudyVariable& v : spec.variables) {
+        OrderedJson vj = {{"name", v.name}, {"lower", v.lower}, {"upper", v.upper}};
+        if (spec.kind == StudyKind::kGrid) vj["count"] = v.count;
+        j["variables"].push_back(vj);
+      }
+    } else {
+      j["parameters"] = OrderedJson::array();
+      for (const StudyParameter& q : spec.parameters) {
+        const bool normal = q.distribution == Distribution::kNormal;
+        j["parameters"].push_back(OrderedJson{{"name", q.name},
+                                              {"distribution", std::string(ToString(q.distribution))},
+                                              {normal ? "mean" : "lower", q.a},
+                                              {normal ? "sd" : "upper", q.b}});
+      }
+    }
+    if (spec.kind != StudyKind::kGrid) {
+      j["points"] = spec.points;
+      j["seed"] = spec.seed;
+    }
+    if (spec.kind == StudyKind::kMultistart) j["max_iterations"] = spec.max_iterations;
+    j["csv"] = spec.csv;
+    if (!studies[i].summary.empty()) j["summary"] = OrderedJson(studies[i].summary);
+    list.push_back(std::move(j));
+  }
+  return list;
+}
+
 template <class S>
 OrderedJson Write(const S& s);
 
