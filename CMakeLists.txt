@@ -53,6 +53,18 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# MPI is optional: found, `rotorhq study` distributes its points over the ranks of mpirun (README
+# "Trade studies"); not found (or ROTORHQ_WITH_MPI=OFF), studies use the threads of one machine.
+option(ROTORHQ_WITH_MPI "Build rotorhq study's MPI distribution when MPI is found" ON)
+if(ROTORHQ_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(MPI_CXX_FOUND)
+  message(STATUS "rotorhq: MPI found (${MPI_CXX_LIBRARY_VERSION_STRING}): rotorhq study runs under mpirun")
+  find_program(ROTORHQ_MPIEXEC NAMES mpirun mpiexec)
+else()
+  message(STATUS "rotorhq: MPI not used: rotorhq study runs on the threads of one machine")
+endif()
 
 # Specification data (ADS-33 boundaries) ship beside the binary and are also compiled in as a fallback.
 set(ROTORHQ_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -41,6 +41,7 @@ void RegisterOptimizeCommand(CLI::App& app, Runner& selected);   // optimize
 void RegisterTuiCommand(CLI::App& app, Runner& selected);        // tui [FILE]: the workbench
 void RegisterReproduceCommand(CLI::App& app, Runner& selected);  // reproduce table1|fig2|...|all
 void RegisterSessionCommands(CLI::App& app, Runner& selected);   // session new|show|validate|...
+void RegisterStudyCommand(CLI::App& app, Runner& selected);      // study: grid, lhs, montecarlo, ...
 
 /// The --gradients / --method and --fit-weighting values, or a UsageError naming the choices
 /// (gradient_command.cpp).

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   RegisterAnalyzeCommand(app, selected);
   RegisterTuiCommand(app, selected);
   RegisterSessionCommands(app, selected);
+  RegisterStudyCommand(app, selected);
 
   try {
     app.parse(argc, argv);

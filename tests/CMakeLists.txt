@@ -42,3 +42,7 @@ endforeach()
 if(TEST e2e.tui_safety)
   set_tests_properties(e2e.tui_safety PROPERTIES TIMEOUT 600)
 endif()
+# The study checks run the grid under mpirun too when rotorhq was built with MPI.
+if(TEST e2e.study AND MPI_CXX_FOUND AND ROTORHQ_MPIEXEC)
+  set_tests_properties(e2e.study PROPERTIES ENVIRONMENT "ROTORHQ_MPIEXEC=${ROTORHQ_MPIEXEC}")
+endif()
