@@ -28,6 +28,8 @@ libcli11-dev        build
 libgtest-dev        build  found by the configure of build/ and build-asan/
 libgmock-dev        build
 libbenchmark-dev    build  found by the configure of build/
+libopenmpi-dev      build  rotorhq study under mpirun (MPI, optional at configure; libsundials-dev pulls it in too)
+openmpi-bin         test   mpirun for tests/e2e/study.sh (the oversubscribed MPI runs)
 tmux                test   tests/e2e/tui_tmux.sh drives the workbench in tmux
 python3             test   the end-to-end checks edit and check JSON and CSV with it
 clang               fuzz
