@@ -186,7 +186,8 @@ StudySpec SpecFromOptions(const StudyOptions& o, const Case& c) {
     throw UsageError("--points is not an option of a grid: its points are the product of the "
                      "--vary counts.");
   }
-  spec.points = o.points.value_or(*kind == StudyKind::kMultistart ? 8 : 100);
+  // A grid's points are its counts' product: the field stays 0, as the session file has it.
+  if (*kind != StudyKind::kGrid) spec.points = o.points.value_or(*kind == StudyKind::kMultistart ? 8 : 100);
   if (o.seed) {
     if (*o.seed < 0 || *o.seed > (1LL << 53)) throw UsageError("--seed must be from 0 to 2^53.");
     spec.seed = static_cast<std::uint64_t>(*o.seed);

@@ -111,6 +111,9 @@ assert abs(summ["probability_of_leaving_level1"] - (1 - summ["level1"] / 12)) < 
 out = json.load(open(sys.argv[3]))
 assert out["complete"] is True and out["computed"] == 12, out
 EOF
+ok "a grid in the same session" "$exe" study --session s.json --name map "${grid[@]}" --quiet
+python3 -c "import json,sys; s=json.load(open('s.json')); assert [x['name'] for x in s['studies']] == ['robust','map'], s['studies']; assert 'points' not in s['studies'][1]" ||
+  fail "the session does not keep both studies"
 ok "the session's study again" "$exe" study --session s.json --study robust --overwrite --quiet
 usage_error "unknown study" 'no study "nope"' "$exe" study --session s.json --study nope
 usage_error "same name, another study" "another description" "$exe" study --session s.json --name robust --kind lhs --vary k_beta=50000:110000 --points 3
