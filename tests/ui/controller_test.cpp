@@ -187,9 +187,9 @@ TEST(Controller, EveryKeyOfTheHelpDoesSomething) {
                            Key::Of(Key::Code::kLeft), Key::Of(Key::Code::kEscape),
                            Key::Of(Key::Code::kPageDown)};
   const std::u32string chars =
-      std::u32string(U"kj+-[]JKceMFu") + kCtrlR + U"vtpmgGaAnrxl<>sSo" + kCtrlL + U"?q" + kCtrlC;
+      std::u32string(U"kj+-[]JKceMFu") + kCtrlR + U"vtpmgGaAnrxlT<>sSo" + kCtrlL + U"?q" + kCtrlC;
   for (char32_t c : chars) keys.push_back(Key::Char(c));
-  EXPECT_EQ(KeyHelpTable().size(), 31u);  // keep this list in step with the help
+  EXPECT_EQ(KeyHelpTable().size(), 32u);  // keep this list in step with the help
   for (const Key& k : keys) {
     Bench b;
     b.ctl->HandleKey(k);

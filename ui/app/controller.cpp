@@ -112,7 +112,7 @@ void Controller::ShowExternalOutput(const std::string& first_line) {
 
 bool Controller::Busy() const {
   return services_.evaluator->InFlight().has_value() || IsBusy(services_.optimizer->state()) ||
-         MarginSearchRunning();
+         MarginSearchRunning() || study_worker_->running();
 }
 
 bool Controller::TakeRedrawRequest() {
@@ -158,6 +158,7 @@ bool Controller::Poll() {
   }
   if (TakeOptimizerEvents()) changed = true;
   if (TakeMarginSearch()) changed = true;
+  if (TakeStudy()) changed = true;
   // Evaluate what the screen shows, unless it is known or on its way.
   const Design want = ShownDesign();
   if (Cached(want)) last_shown_ = want;
@@ -236,7 +237,9 @@ Snapshot Controller::MakeSnapshot(const DisplayCaps& display, int tick) const {
   src.confirm = ConfirmPanel();
   src.display = display;
   src.tick = tick;
-  return BuildSnapshot(src);
+  Snapshot snap = BuildSnapshot(src);
+  if (view_.study) snap.study = StudyPanel();
+  return snap;
 }
 
 bool Controller::EditAllowed() {

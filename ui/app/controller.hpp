@@ -18,7 +18,9 @@
 #include "ui/app/margin_search_driver.hpp"
 #include "ui/app/optimizer_driver.hpp"
 #include "ui/app/session_store.hpp"
+#include "ui/app/study_worker.hpp"
 #include "ui/model/snapshot_builder.hpp"
+#include "ui/model/study_table.hpp"
 #include "ui/model/workbench.hpp"
 #include "ui/render/geometry.hpp"
 #include "ui/term/keys.hpp"
@@ -184,6 +186,17 @@ class Controller {
   nlohmann::json ViewJson() const;
   void ApplyViewJson(const nlohmann::json& ui, Size screen);
   std::string Describe(const Design& d) const;
+  // The study view (controller_study.cpp).
+  void ToggleStudyView();
+  void HandleStudyKey(const Key& key);
+  /// Reads the shown study's CSV again (after a selection or while it runs).
+  void ReloadStudyTable();
+  /// r in the study view: runs (or resumes) the shown study; with none, adds a 12 x 12 map of the
+  /// selected design variable and the next one over their bounds and runs it.
+  void RunStudy();
+  /// Takes a finished study run into the document (Poll's part). True when the screen changed.
+  bool TakeStudy();
+  StudyView StudyPanel() const;
 
   std::unique_ptr<Workbench> wb_;
   hq::ChartSet charts_;
@@ -229,6 +242,9 @@ class Controller {
   bool quit_after_save_ = false;
   bool redraw_ = false;
   bool dirty_ = true;
+  std::unique_ptr<StudyWorker> study_worker_ = std::make_unique<StudyWorker>();
+  StudyTable study_table_;
+  double study_loaded_at_ = 0;
 };
 
 }  // namespace rotorhq::ui

@@ -32,6 +32,10 @@ void Controller::HandleKey(const Key& key) {
     HandleLogKey(key);
     return;
   }
+  if (view_.study) {
+    HandleStudyKey(key);
+    return;
+  }
   using C = Key::Code;
   const int n = kNumDesignVariables;
   switch (key.code) {
@@ -235,6 +239,9 @@ void Controller::HandleKey(const Key& key) {
       } else {
         prompt_ = Prompt{PromptKind::kOpen, 0, "", "", ""};
       }
+      return;
+    case U'T':
+      ToggleStudyView();
       return;
     case U'?':
       view_.help = true;

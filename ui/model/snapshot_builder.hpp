@@ -34,6 +34,9 @@ struct ViewState {
   int constraint_page = 0;            ///< Snapshot::constraint_page
   int selected_constraint = 0;        ///< Snapshot::selected_constraint
   std::optional<int> history_cursor;  ///< browsing: the history entry shown
+  bool study = false;                 ///< the study view (T) is open
+  int study_index = 0;                ///< the session's study it shows
+  int study_constraint = 0;           ///< the constraint it maps (-1: the objective)
 };
 
 /// Everything the builder reads.

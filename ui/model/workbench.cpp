@@ -315,4 +315,16 @@ void Workbench::ApplyUiState(const nlohmann::json& ui) {
   }
 }
 
+void Workbench::SetStudy(sessions::SessionStudy study) {
+  for (auto& s : doc_.studies) {
+    if (s.spec.name == study.spec.name) {
+      s = std::move(study);
+      modified_ = true;
+      return;
+    }
+  }
+  doc_.studies.push_back(std::move(study));
+  modified_ = true;
+}
+
 }  // namespace rotorhq::ui

@@ -101,6 +101,11 @@ class Workbench {
   std::string RedoLabel() const { return redo_.empty() ? "" : redo_.back().what; }
 
   const std::vector<IterationRecord>& history() const { return doc_.history; }
+  /// The session's studies (core/optimize/study.hpp).
+  const std::vector<sessions::SessionStudy>& studies() const { return doc_.studies; }
+  /// Adds `study`, or replaces the one of its name (a run's new summary); the document is then
+  /// modified (not an undoable edit: the rows are in the study's CSV whatever happens).
+  void SetStudy(sessions::SessionStudy study);
   const std::vector<ChartMarks>& marks() const { return marks_; }
   /// Records a completed evaluation of the current design as a history entry (kind "evaluation"),
   /// unless the last entry already is this design. Returns whether an entry was added.

@@ -33,6 +33,7 @@ const std::vector<KeyHelp>& KeyHelpTable() {
       {"r", "run / pause optimizer"},
       {"x", "stop the optimizer"},
       {"l", "message log"},
+      {"T", "trade studies"},
       {"< >", "history: older / newer"},
       {"Enter", "history: restore entry"},
       {"Esc", "back to current / cancel"},

@@ -88,6 +88,8 @@ void DrawStatusLine(const Snapshot& s, CellView view, bool charts_paged = false)
 void DrawLogOverlay(const Snapshot& s, CellView view);
 /// A question too long for the status line, whole, in a box above it.
 void DrawConfirmOverlay(const Snapshot& s, CellView view);
+/// The study view (T) over the whole of `view` (ui/panels/study_panel.cpp).
+void DrawStudyOverlay(const Snapshot& s, CellView view);
 /// The help overlay (every key), centred over `view`.
 void DrawHelpOverlay(const Snapshot& s, CellView view);
 

@@ -120,6 +120,7 @@ CellBuffer Render(const Snapshot& s, int width, int height) {
       !L.charts.empty() && ChartPageOf(s, {L.charts.w, L.charts.h}, L.frame).paged();
   DrawStatusLine(s, CellView(frame, L.status), charts_paged);
   const CellView above_status(frame, {0, 0, width, std::max(0, height - 1)});
+  if (s.study.visible) DrawStudyOverlay(s, above_status);
   if (s.log.visible) DrawLogOverlay(s, above_status);
   if (s.confirm.active &&
       TextWidth(Disp(fmt::format(" {}  {}", s.confirm.question, s.confirm.choices),

@@ -195,6 +195,38 @@ struct LogView {
   int scroll = 0;              ///< wrapped lines scrolled back from the newest
 };
 
+/// One point of a study's design-space map: its place (the two mapped inputs, display units), the
+/// value shown (a constraint's g, or the objective; NaN when the point has none) and that
+/// constraint's ADS-33 Level there (0 unknown or none).
+struct StudyMapPoint {
+  double x = 0, y = 0;
+  double value = 0;
+  int level = 0;
+};
+
+/// The study view (T): a session's study read from its CSV. A grid or hypercube is a map of one
+/// constraint's margin over two inputs, coloured by Level (or by the sign of g), with the g = 0
+/// contour and the current design; a Monte Carlo study is a histogram of the constraint's g with
+/// the probability of violating it and of leaving Level 1. Either way the inputs ranked by their
+/// influence (standardized regression coefficients).
+struct StudyView {
+  bool visible = false;
+  std::string title;     ///< "study 1/2 "map": grid k_beta x k_zeta, 144 points"
+  std::string quantity;  ///< "g of roll quickness" / "objective J (deg² s)"
+  std::vector<std::string> lines;  ///< facts: points, failures, CSV path, probabilities
+  bool map = false;
+  std::string x_label, y_label;  ///< "k_beta (N·m/rad)"
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  int nx = 0, ny = 0;  ///< a grid's counts (the map is then cell-exact); 0 for scattered points
+  std::vector<StudyMapPoint> points;
+  std::optional<std::pair<double, double>> current;  ///< the design now, when inside the map
+  bool histogram = false;
+  std::vector<double> values;  ///< the histogram's samples (finite ones)
+  std::vector<std::pair<std::string, double>> ranking;  ///< input, coefficient
+  std::string progress;  ///< "running: 40/144 points, 12 s" while the study runs here
+  std::string empty_note;  ///< why nothing is drawn (no study, no CSV yet, ...)
+};
+
 /// Capabilities of the terminal the frame is for.
 struct DisplayCaps {
   bool unicode = true;  ///< UTF-8 locale: Braille, box drawing, Greek; otherwise ASCII only
@@ -225,6 +257,7 @@ struct Snapshot {
   ConfirmView confirm;
   bool help_visible = false;
   LogView log;
+  StudyView study;
   CompactMain compact_main = CompactMain::kCharts;
   CompactSide compact_side = CompactSide::kConstraints;
   DisplayCaps display;
