@@ -22,6 +22,7 @@
 #include "src/problem_options.hpp"
 #include "src/report.hpp"
 #include "src/study_mpi.hpp"
+#include "src/study_svg.hpp"
 
 namespace rotorhq::cli {
 
@@ -43,6 +44,8 @@ struct StudyOptions {
   std::optional<int> threads;
   bool json = false;
   bool quiet = false;
+  std::string svg;             // --svg FILE: the study's picture
+  std::string svg_constraint;  // --svg-constraint ID
 };
 
 double Now() {
@@ -297,6 +300,13 @@ int RunStudy(const StudyOptions& o) {
         }
         problem = MakeProblem(*c, ProblemOptions{});
         plan.emplace(*spec, c->session.bounds);
+        if (!o.svg_constraint.empty() && !problem->constraints.Find(o.svg_constraint)) {
+          throw UsageError(fmt::format("--svg-constraint \"{}\" is not a constraint of the problem.",
+                                       o.svg_constraint));
+        }
+        if (!o.svg_constraint.empty() && o.svg.empty()) {
+          throw UsageError("--svg-constraint chooses the constraint of --svg's picture, which is not given.");
+        }
         header = StudyCsvHeader(*spec, *problem);
         csv_path = CsvPathOnDisk(*spec, *c);
         if (rank == 0) {
@@ -404,6 +414,13 @@ int RunStudy(const StudyOptions& o) {
     sessions::SaveSession(session, c->session_path);
     saved = c->session_path;
   }
+  std::string svg_note;
+  if (!o.svg.empty()) {
+    const std::string text = StudySvg({*spec, summary}, ui::LoadStudyTable(csv_path),
+                                      o.svg_constraint, c->design());
+    sessions::WriteFileAtomically(o.svg, text, "SVG file", {.overwrite = true, .keep_backup = false});
+    svg_note = o.svg;
+  }
   const long long computed = job ? mpi_stats.points : progress.done;
   const double per_point = computed > 0 ? wall * processes * threads / computed : 0.0;
   if (o.json) {
@@ -420,6 +437,7 @@ int RunStudy(const StudyOptions& o) {
     if (job) j["mpi_seconds_per_point"] = computed ? mpi_stats.mpi_seconds / computed : 0.0;
     j["summary"] = Json::parse(summary.dump());
     if (!saved.empty()) j["session"] = saved;
+    if (!svg_note.empty()) j["svg"] = svg_note;
     fmt::print("{}\n", j.dump(2));
   } else if (!o.quiet) {
     fmt::print("\n{} {} points in {:.1f} s ({:.2f} points/s, {:.3f} s of a core per point){}\n",
@@ -452,6 +470,7 @@ int RunStudy(const StudyOptions& o) {
       fmt::print("\n");
     }
     if (!saved.empty()) fmt::print("  saved the study and its summary in {}\n", saved);
+    if (!svg_note.empty()) fmt::print("  picture: {}\n", svg_note);
     if (!complete) fmt::print("  --resume continues it\n");
   }
   if (sessions::StopRequested()) return 128 + sessions::StopSignal();
@@ -486,6 +505,11 @@ void RegisterStudyCommand(CLI::App& app, Runner& selected) {
   cmd->add_flag("--overwrite", o->overwrite, "start the CSV again even if it has rows");
   cmd->add_option("--threads", o->threads, "threads on one machine (default: every core)")
       ->check(CLI::Range(1, 256));
+  cmd->add_option("--svg", o->svg,
+                  "also draw the study as SVG: a grid's map of a constraint's g with its Level "
+                  "regions and the g = 0 contour, a hypercube's points, a Monte Carlo histogram");
+  cmd->add_option("--svg-constraint", o->svg_constraint,
+                  "the constraint --svg draws (default: the first, roll quickness)");
   cmd->add_flag("--json", o->json, "machine-readable summary on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress and no summary");
   cmd->callback([&selected, o] {

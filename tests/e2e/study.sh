@@ -118,6 +118,19 @@ ok "the session's study again" "$exe" study --session s.json --study robust --ov
 usage_error "unknown study" 'no study "nope"' "$exe" study --session s.json --study nope
 usage_error "same name, another study" "another description" "$exe" study --session s.json --name robust --kind lhs --vary k_beta=50000:110000 --points 3
 
+# The pictures: a grid's map (Level regions, the g = 0 contour, the design) and a Monte Carlo
+# histogram, well-formed SVG.
+ok "the map as SVG" "$exe" study --session s.json --study map --resume --svg map.svg --svg-constraint "pitch quickness" --quiet
+ok "the histogram as SVG" "$exe" study --session s.json --study robust --resume --svg mc.svg --quiet
+python3 - map.svg mc.svg <<'EOF' || fail "the study's SVG pictures are wrong"
+import sys, xml.etree.ElementTree as ET
+m = open(sys.argv[1]).read(); ET.fromstring(m)
+assert "pitch quickness over k_beta and k_zeta" in m and "current design" in m and "Level 1" in m, m[:500]
+h = open(sys.argv[2]).read(); ET.fromstring(h)
+assert "P(violated)" in h and "g = 0" in h, h[:500]
+EOF
+usage_error "a constraint the problem has not" "is not a constraint of the problem" "$exe" study --session s.json --study map --resume --svg x.svg --svg-constraint nope
+
 # 4. Bad input: one sentence, exit 2, nothing written.
 usage_error "no kind" "--kind" "$exe" study
 usage_error "unknown kind" "unknown kind" "$exe" study --kind sweep

@@ -231,6 +231,7 @@ void DrawStudyOverlay(const Snapshot& snap, CellView view) {
     AppendUtf8(legend, gl.point);
     legend += " design";
     facts.Text(0, fy++, legend, th.label, side);
+    if (fy < facts.height()) facts.Text(0, fy++, "no Level: as 1 met, as 3 violated", th.dim, side);
   }
   CellView plot = in.Sub({0, y, plot_w, in.height() - y});
   if (s.map) DrawMap(s, plot, th, gl, snap.display.color);
