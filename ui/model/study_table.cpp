@@ -118,7 +118,7 @@ StudyView MakeStudyView(const StudyTable& t, const sessions::SessionStudy& study
   };
   int failed = 0, known = 0, violated = 0, beyond = 0;
   for (std::size_t r = 0; r < t.x.size(); ++r) {
-    failed += t.status[r] != "ok" && t.status[r] != "converged" && t.status[r] != "max iterations";
+    failed += !std::isfinite(t.objective[r]);  // not evaluated (its status says why)
     const double g = value(r);
     if (std::isfinite(g)) {
       ++known;
