@@ -15,13 +15,13 @@
 namespace rotorhq {
 namespace {
 
+// The 400-point grid of the README's scaling figures.
 StudySpec Grid() {
-  StudySpec s;
-  s.name = "map";
-  s.kind = StudyKind::kGrid;
-  s.csv = "map.csv";
-  s.variables = {{"k_beta", 50000, 110000, 20}, {"k_zeta", 100000, 200000, 20}};
-  return s;
+  return {.name = "map",
+          .kind = StudyKind::kGrid,
+          .variables = {{"k_beta", 50000, 110000, 20}, {"k_zeta", 100000, 200000, 20}},
+          .parameters = {},
+          .csv = "map.csv"};
 }
 
 Problem StandardProblem() {

@@ -489,8 +489,7 @@ void RegisterStudyCommand(CLI::App& app, Runner& selected) {
   cmd->add_option("--study", o->study, "run the study of this name that the session describes");
   cmd->add_option("--kind", o->kind, "a new study: grid, lhs, montecarlo or multistart");
   cmd->add_option("--vary", o->vary,
-                  "grid: NAME=LOWER:UPPER:COUNT; lhs, multistart: NAME=LOWER:UPPER (a design "
-                  "variable, SI units; repeat for each)");
+                  "grid NAME=LOWER:UPPER:COUNT, lhs/multistart NAME=LOWER:UPPER (SI; repeatable)");
   cmd->add_option("--param", o->param,
                   "montecarlo: NAME=normal:MEAN:SD, NAME=normal:P%, NAME=uniform:LOWER:UPPER or "
                   "NAME=uniform:P% (ixx, iyy, izz, ixz, gross_mass, lock_number, blade_inertia, "

@@ -41,7 +41,6 @@ int LaunchedJobSize() {
 
 bool MpiAvailable() { return false; }
 MpiJob::MpiJob() { throw std::runtime_error("this rotorhq was built without MPI"); }
-MpiJob::~MpiJob() = default;
 bool MpiJob::AllOk(bool ok) const { return ok; }
 void MpiJob::Abort(int code) const { std::exit(code); }
 MpiRunStats MpiJob::Run(const std::vector<long long>&, const std::function<std::string(long long)>&,
@@ -161,9 +160,10 @@ MpiJob::MpiJob() {
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  // A non-null pointer whose deleter finalizes: the job ends with the object, exactly once.
+  static int token = 0;
+  finalize_ = {&token, [](void*) { MPI_Finalize(); }};
 }
-
-MpiJob::~MpiJob() { MPI_Finalize(); }
 
 bool MpiJob::AllOk(bool ok) const {
   int mine = ok ? 1 : 0, all = 0;

@@ -9,6 +9,7 @@
 /// study).
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -33,14 +34,11 @@ struct MpiRunStats {
   double idle_seconds = 0;
 };
 
-/// An MPI job, initialised by the constructor (MPI_THREAD_FUNNELED) and finalised by the
-/// destructor. Throws std::runtime_error when MPI is not built in.
+/// An MPI job, initialised by the constructor (MPI_THREAD_FUNNELED) and finalised when it goes
+/// (it cannot be copied). Throws std::runtime_error when MPI is not built in.
 class MpiJob {
  public:
   MpiJob();
-  ~MpiJob();
-  MpiJob(const MpiJob&) = delete;
-  MpiJob& operator=(const MpiJob&) = delete;
   int rank() const { return rank_; }
   int size() const { return size_; }
   /// True on every rank when `ok` is true on every rank (a collective).
@@ -58,6 +56,7 @@ class MpiJob {
  private:
   int rank_ = 0;
   int size_ = 1;
+  std::unique_ptr<void, void (*)(void*)> finalize_{nullptr, nullptr};  // MPI_Finalize at the end
 };
 
 }  // namespace rotorhq::cli

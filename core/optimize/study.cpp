@@ -55,23 +55,18 @@ void SetLockNumber(Aircraft& a, double gamma) {
                                 Chord(r) * std::pow(r.radius_m, 4) / gamma;
 }
 
-std::string DesignNames() {
+// "a, b, c": the names of a table's entries, for messages.
+template <class Table>
+std::string Names(const Table& table) {
   std::string s;
-  for (const auto& v : DesignTable()) {
+  for (const auto& entry : table) {
     if (!s.empty()) s += ", ";
-    s += v.name;
+    s += entry.name;
   }
   return s;
 }
-
-std::string QuantityNames() {
-  std::string s;
-  for (const auto& q : UncertainQuantities()) {
-    if (!s.empty()) s += ", ";
-    s += q.name;
-  }
-  return s;
-}
+std::string DesignNames() { return Names(DesignTable()); }
+std::string QuantityNames() { return Names(UncertainQuantities()); }
 
 bool UsesVariables(StudyKind k) { return k != StudyKind::kMonteCarlo; }
 bool UsesPointCount(StudyKind k) { return k != StudyKind::kGrid; }
@@ -104,30 +99,32 @@ std::optional<Distribution> ParseDistribution(std::string_view text) {
   return std::nullopt;
 }
 
+namespace {
+
+// A quantity that is one member `member` of the aircraft's part `part`.
+template <auto part, auto member>
+UncertainQuantity Member(std::string_view name, std::string_view unit, std::string_view what) {
+  return {name, unit, what, [](const Aircraft& a) { return (a.*part).*member; },
+          [](Aircraft& a, double v) { (a.*part).*member = v; }};
+}
+using F = FuselageParameters;
+using R = RotorParameters;
+constexpr auto kFuselage = &Aircraft::fuselage;
+constexpr auto kRotor = &Aircraft::rotor;
+
+}  // namespace
+
 const std::vector<UncertainQuantity>& UncertainQuantities() {
   static const std::vector<UncertainQuantity> table = {
-      {"ixx", "kg·m²", "roll inertia of the whole aircraft",
-       [](const Aircraft& a) { return a.fuselage.ixx_kg_m2; },
-       [](Aircraft& a, double v) { a.fuselage.ixx_kg_m2 = v; }},
-      {"iyy", "kg·m²", "pitch inertia of the whole aircraft",
-       [](const Aircraft& a) { return a.fuselage.iyy_kg_m2; },
-       [](Aircraft& a, double v) { a.fuselage.iyy_kg_m2 = v; }},
-      {"izz", "kg·m²", "yaw inertia of the whole aircraft",
-       [](const Aircraft& a) { return a.fuselage.izz_kg_m2; },
-       [](Aircraft& a, double v) { a.fuselage.izz_kg_m2 = v; }},
-      {"ixz", "kg·m²", "roll-yaw product of inertia",
-       [](const Aircraft& a) { return a.fuselage.ixz_kg_m2; },
-       [](Aircraft& a, double v) { a.fuselage.ixz_kg_m2 = v; }},
-      {"gross_mass", "kg", "gross mass", [](const Aircraft& a) { return a.fuselage.gross_mass_kg; },
-       [](Aircraft& a, double v) { a.fuselage.gross_mass_kg = v; }},
+      Member<kFuselage, &F::ixx_kg_m2>("ixx", "kg·m²", "roll inertia of the whole aircraft"),
+      Member<kFuselage, &F::iyy_kg_m2>("iyy", "kg·m²", "pitch inertia of the whole aircraft"),
+      Member<kFuselage, &F::izz_kg_m2>("izz", "kg·m²", "yaw inertia of the whole aircraft"),
+      Member<kFuselage, &F::ixz_kg_m2>("ixz", "kg·m²", "roll-yaw product of inertia"),
+      Member<kFuselage, &F::gross_mass_kg>("gross_mass", "kg", "gross mass"),
       {"lock_number", "-", "Lock number rho a c R^4 / I_b (through the blade inertia)", &LockNumber,
        &SetLockNumber},
-      {"blade_inertia", "kg·m²", "blade flap inertia about the hinge",
-       [](const Aircraft& a) { return a.rotor.blade_inertia_kg_m2; },
-       [](Aircraft& a, double v) { a.rotor.blade_inertia_kg_m2 = v; }},
-      {"hinge_offset", "-", "hinge offset e/R",
-       [](const Aircraft& a) { return a.rotor.hinge_offset_ratio; },
-       [](Aircraft& a, double v) { a.rotor.hinge_offset_ratio = v; }},
+      Member<kRotor, &R::blade_inertia_kg_m2>("blade_inertia", "kg·m²", "blade inertia about the hinge"),
+      Member<kRotor, &R::hinge_offset_ratio>("hinge_offset", "-", "hinge offset e/R"),
   };
   return table;
 }
@@ -418,7 +415,10 @@ std::string StudyCsvHeader(const StudySpec& spec, const Problem& problem) {
   }
   cols.emplace_back("message");
   std::string line;
-  for (const std::string& c : cols) line += (line.empty() ? "" : ",") + CsvField(c);
+  for (const std::string& c : cols) {
+    if (!line.empty()) line += ',';
+    line += CsvField(c);
+  }
   return line;
 }
 

@@ -188,6 +188,7 @@ class Controller {
   std::string Describe(const Design& d) const;
   // The study view (controller_study.cpp).
   void ToggleStudyView();
+  /// A key while the study view is open, or T, which opens it.
   void HandleStudyKey(const Key& key);
   /// Reads the shown study's CSV again (after a selection or while it runs).
   void ReloadStudyTable();

@@ -32,7 +32,7 @@ void Controller::HandleKey(const Key& key) {
     HandleLogKey(key);
     return;
   }
-  if (view_.study) {
+  if (view_.study || key.Is(U'T')) {  // T opens the study view; its keys are its own
     HandleStudyKey(key);
     return;
   }
@@ -239,9 +239,6 @@ void Controller::HandleKey(const Key& key) {
       } else {
         prompt_ = Prompt{PromptKind::kOpen, 0, "", "", ""};
       }
-      return;
-    case U'T':
-      ToggleStudyView();
       return;
     case U'?':
       view_.help = true;

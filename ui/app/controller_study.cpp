@@ -34,6 +34,10 @@ void Controller::ReloadStudyTable() {
 }
 
 void Controller::HandleStudyKey(const Key& key) {
+  if (!view_.study) {
+    ToggleStudyView();
+    return;
+  }
   using C = Key::Code;
   const int n = static_cast<int>(wb_->studies().size());
   if (key.code == C::kEscape || key.Is(U'T') || key.Is(U'q')) {

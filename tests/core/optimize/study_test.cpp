@@ -17,9 +17,19 @@ namespace {
 StudySpec Grid() {
   StudySpec s;
   s.name = "map";
-  s.kind = StudyKind::kGrid;
   s.csv = "map.csv";
   s.variables = {{"k_beta", 50000, 110000, 3}, {"k_zeta", 100000, 200000, 4}};
+  return s;  // kind: grid, the default
+}
+
+// A Monte Carlo study of `points` draws of one parameter.
+StudySpec MonteCarlo(StudyParameter parameter, int points) {
+  StudySpec s;
+  s.name = "mc";
+  s.kind = StudyKind::kMonteCarlo;
+  s.csv = "mc.csv";
+  s.points = points;
+  s.parameters = {std::move(parameter)};
   return s;
 }
 
@@ -150,13 +160,8 @@ TEST(Study, ValidationNamesTheFirstProblem) {
 
 TEST(Study, APointIsTheEvaluationOfItsDesignAndAircraft) {
   const Problem p = testing::DefaultProblem();
-  StudySpec s;
-  s.name = "mc";
-  s.kind = StudyKind::kMonteCarlo;
-  s.csv = "mc.csv";
-  s.points = 2;
-  s.parameters = {{"iyy", Distribution::kUniform, 4000, 6000}};
-  const StudyPlan plan(s, DesignBounds::Default());
+  const StudyPlan plan(MonteCarlo({"iyy", Distribution::kUniform, 4000, 6000}, 2),
+                       DesignBounds::Default());
   const StudyRow row = RunStudyPoint(p, DefaultDesign(), DesignBounds::Default(), {}, plan, 1);
   // The independent computation: the same aircraft evaluated directly.
   Problem q = p;
@@ -178,12 +183,7 @@ TEST(Study, APointIsTheEvaluationOfItsDesignAndAircraft) {
 
 TEST(Study, AnUnusableModelIsARowWithAStatusNotAHole) {
   const Problem p = testing::DefaultProblem();
-  StudySpec s;
-  s.name = "bad";
-  s.kind = StudyKind::kMonteCarlo;
-  s.csv = "bad.csv";
-  s.points = 1;
-  s.parameters = {{"hinge_offset", Distribution::kUniform, -0.2, -0.1}};
+  const StudySpec s = MonteCarlo({"hinge_offset", Distribution::kUniform, -0.2, -0.1}, 1);
   const StudyPlan plan(s, DesignBounds::Default());
   const StudyRow row = RunStudyPoint(p, DefaultDesign(), DesignBounds::Default(), {}, plan, 0);
   EXPECT_EQ(row.status, "invalid");
