@@ -227,11 +227,11 @@ void DrawStudyOverlay(const Snapshot& snap, CellView view) {
     ++fy;
     std::string legend;
     AppendUtf8(legend, snap.display.unicode ? U'⠿' : ':');
-    legend += " g = 0 (margin boundary)  ";
+    legend += " g = 0   ";
     AppendUtf8(legend, gl.point);
     legend += " design";
     facts.Text(0, fy++, legend, th.label, side);
-    if (fy < facts.height()) facts.Text(0, fy++, "no Level: as 1 met, as 3 violated", th.dim, side);
+    if (fy < facts.height()) facts.Text(0, fy++, "no Level: 1 met, 3 violated", th.dim, side);
   }
   CellView plot = in.Sub({0, y, plot_w, in.height() - y});
   if (s.map) DrawMap(s, plot, th, gl, snap.display.color);
