@@ -8,11 +8,13 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 
 #include "core/analysis/frequency_response.hpp"
 #include "core/analysis/linear_response.hpp"
 #include "core/analysis/reduce.hpp"
 #include "core/design/design_model.hpp"
+#include "core/model/parallel_for.hpp"
 
 namespace rotorhq {
 
@@ -47,7 +49,7 @@ PerturbationSet::PerturbationSet(const Problem& problem, const Evaluation& basel
     throw std::invalid_argument("gradients need a successful baseline evaluation.");
 }
 
-PerturbedDesign& PerturbationSet::Get(int variable, int sign, bool need_linearization) {
+PerturbedDesign& PerturbationSet::Slot(int variable, int sign) {
   auto& slot = cache_[{variable, sign}];
   if (!slot) {
     slot = std::make_unique<PerturbedDesign>();
@@ -57,22 +59,60 @@ PerturbedDesign& PerturbationSet::Get(int variable, int sign, bool need_lineariz
     p.step = sign * h;
     p.design = baseline_.design;
     p.design[variable] += p.step;
-    const double t0 = ThreadCpuSeconds();
-    try {
-      p.trim = Trim(BuildModelParameters(problem_.aircraft, p.design), problem_.condition);
-    } catch (const std::invalid_argument& e) {
-      p.trim.status = TrimStatus::kNonFinite;
-      p.trim.message = e.what();
-    }
-    p.trim_seconds = ThreadCpuSeconds() - t0;
   }
-  PerturbedDesign& p = *slot;
-  if (need_linearization && !p.linearization && p.trim.converged()) {
-    const double t0 = ThreadCpuSeconds();
-    p.linearization = Linearize(BuildModelParameters(problem_.aircraft, p.design), p.trim);
-    p.linearization_seconds = ThreadCpuSeconds() - t0;
+  return *slot;
+}
+
+void PerturbationSet::EnsureTrim(PerturbedDesign& p) const {
+  if (p.trimmed) return;
+  p.trimmed = true;
+  const double t0 = ThreadCpuSeconds();
+  try {
+    p.trim = Trim(BuildModelParameters(problem_.aircraft, p.design), problem_.condition);
+  } catch (const std::invalid_argument& e) {
+    p.trim.status = TrimStatus::kNonFinite;
+    p.trim.message = e.what();
   }
+  p.trim_seconds = ThreadCpuSeconds() - t0;
+}
+
+void PerturbationSet::EnsureLinearization(PerturbedDesign& p) const {
+  if (p.linearization || !p.trim.converged()) return;
+  const double t0 = ThreadCpuSeconds();
+  p.linearization = Linearize(BuildModelParameters(problem_.aircraft, p.design), p.trim);
+  p.linearization_seconds = ThreadCpuSeconds() - t0;
+}
+
+PerturbedDesign& PerturbationSet::Get(int variable, int sign, bool need_linearization) {
+  PerturbedDesign& p = Slot(variable, sign);
+  EnsureTrim(p);
+  if (need_linearization) EnsureLinearization(p);
   return p;
+}
+
+void PerturbationSet::Prefetch(const std::vector<PerturbationNeed>& needs) {
+  if (needs.empty()) return;
+  std::vector<PerturbedDesign*> slots;
+  for (const PerturbationNeed& n : needs) slots.push_back(&Slot(n.variable, n.sign));
+  // One design per task: the tasks share nothing but the problem and the baseline, read-only.
+  std::vector<double> cpu(needs.size(), 0.0);
+  std::vector<char> on_worker(needs.size(), 0);
+  const std::thread::id caller = std::this_thread::get_id();
+  ParallelFor(static_cast<int>(needs.size()), 2, [&](int k) {
+    const auto kk = static_cast<std::size_t>(k);
+    const double t0 = ThreadCpuSeconds();
+    PerturbedDesign& p = *slots[kk];
+    const PerturbationNeed& n = needs[kk];
+    EnsureTrim(p);
+    if (n.linearization) EnsureLinearization(p);
+    for (int input : n.nonlinear_inputs) NonlinearRun(p, input);
+    if (n.full_evaluation) EvaluateFully(p, false);
+    cpu[kk] = ThreadCpuSeconds() - t0;
+    on_worker[kk] = std::this_thread::get_id() != caller;
+  });
+  for (std::size_t k = 0; k < needs.size(); ++k) {
+    if (on_worker[k]) worker_cpu_seconds_ += cpu[k];
+  }
 }
 
 const PerturbedDesign::Nonlinear& PerturbationSet::NonlinearRun(PerturbedDesign& p, int input) {
@@ -109,11 +149,13 @@ const PerturbedDesign::Nonlinear& PerturbationSet::NonlinearRun(PerturbedDesign&
   return p.nonlinear.emplace(input, r).first->second;
 }
 
-const Evaluation& PerturbationSet::FullEvaluation(PerturbedDesign& p) {
+const Evaluation& PerturbationSet::FullEvaluation(PerturbedDesign& p) { return EvaluateFully(p, true); }
+
+const Evaluation& PerturbationSet::EvaluateFully(PerturbedDesign& p, bool report) {
   if (!p.evaluation) {
     EvaluateOptions eo;
     // The evaluation's own stages are not the gradient's units: only its cancellation passes.
-    eo.progress = [this](double, double) { return ReportProgress(options_.progress, 0, 0); };
+    if (report) eo.progress = [this](double, double) { return ReportProgress(options_.progress, 0, 0); };
     eo.reference_modes = &baseline_.closed_loop_modes;
     p.evaluation = Evaluate(problem_, p.design, eo);
   }

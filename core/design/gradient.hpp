@@ -104,6 +104,7 @@ struct PerturbedDesign {
   int variable = 0;
   double step = 0;  ///< signed step actually taken
   Design design;
+  bool trimmed = false;  ///< `trim` was computed (PerturbationSet trims on first use)
   TrimResult trim;
   std::optional<Linearization> linearization;
   double trim_seconds = 0, linearization_seconds = 0;  ///< CPU time
@@ -122,8 +123,18 @@ struct PerturbedDesign {
   std::optional<Evaluation> evaluation;
 };
 
+/// What the gradients will ask of one perturbed design (PerturbationSet::Prefetch).
+struct PerturbationNeed {
+  int variable = 0;
+  int sign = +1;
+  bool linearization = false;
+  std::vector<int> nonlinear_inputs;  ///< the manoeuvres (kLateral, kLongitudinal) to fly
+  bool full_evaluation = false;
+};
+
 /// An explicit cache of perturbed designs around one baseline evaluation (a cache
-/// is an object the caller owns). Not thread-safe.
+/// is an object the caller owns). Not thread-safe, except that Prefetch spreads its own work over
+/// two threads.
 class PerturbationSet {
  public:
   PerturbationSet(const Problem& problem, const Evaluation& baseline,
@@ -131,6 +142,13 @@ class PerturbationSet {
   /// The design with variable i moved by +h (sign +1) or -h (sign -1); trims on first use,
   /// linearizes when asked. A trim failure is recorded in trim.status.
   PerturbedDesign& Get(int variable, int sign, bool need_linearization);
+  /// Computes the perturbed designs of `needs` (the trim, and what each asks for) on two threads,
+  /// each design on one, so that Get, NonlinearRun and FullEvaluation then find them: the gradient
+  /// columns of every method use both cores. Each design is computed by the same code as on first
+  /// use, so the results do not depend on it. The progress callback is not called from the
+  /// threads (cancellation is seen when the next design is asked for); their CPU time counts in
+  /// WorkerCpuSeconds.
+  void Prefetch(const std::vector<PerturbationNeed>& needs);
   /// Nonlinear manoeuvre of axis `input` (kLateral / kLongitudinal) at the perturbed design.
   const PerturbedDesign::Nonlinear& NonlinearRun(PerturbedDesign& p, int input);
   /// The full evaluation of a perturbed design (evaluated on first use, at the problem's condition,
@@ -158,6 +176,12 @@ class PerturbationSet {
   double BaselineLinearEffort();
 
  private:
+  // The slot of a perturbed design, made (design and step set, not trimmed) on first use.
+  PerturbedDesign& Slot(int variable, int sign);
+  void EnsureTrim(PerturbedDesign& p) const;
+  void EnsureLinearization(PerturbedDesign& p) const;
+  // The full evaluation of `p`, its progress reported when `report` (not from Prefetch's threads).
+  const Evaluation& EvaluateFully(PerturbedDesign& p, bool report);
   const Problem& problem_;
   const Evaluation& baseline_;
   GradientOptions options_;

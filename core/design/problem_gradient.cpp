@@ -3,6 +3,7 @@
 // constraints that have no other gradient.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 
 #include "core/design/design_model.hpp"
@@ -204,6 +205,67 @@ std::string_view PlannedGradientLabel(const ConstraintDefinition& d, GradientMet
   return both_exact && exact_path ? std::string_view("exact") : std::string_view("fd");
 }
 
+namespace {
+
+// The perturbed designs ComputeProblemGradient will ask for, and what of each: the forward design
+// of every differenced variable (linearized for the low-order quickness methods, the differenced
+// linearization rows and the linearized effort; its manoeuvres for `full` and the nonlinear
+// effort; its full evaluation for the criteria differenced that way), and both designs of
+// `full-central`'s axes. The rows `exact_rows` need none; a fallback found later asks for its own.
+std::vector<PerturbationNeed> PerturbationNeeds(const PerturbationSet& set, GradientMethod roll,
+                                                GradientMethod pitch, EffortGradient effort,
+                                                const std::vector<std::size_t>& exact_rows) {
+  const Problem& problem = set.problem();
+  const ConstraintRegistry& registry = problem.constraints;
+  bool linearization = false, full_evaluation = false;
+  std::vector<int> forward_runs, central_runs;
+  for (std::size_t j = 0; j < registry.size(); ++j) {
+    const ConstraintDefinition& d = registry[j];
+    if (!IsOptimized(problem, d)) continue;
+    if (d.gradient == ConstraintGradientPath::kQuickness) {
+      const GradientMethod m = d.axis == kLongitudinal ? pitch : roll;
+      if (m == GradientMethod::kFull) forward_runs.push_back(d.axis);
+      else if (m == GradientMethod::kFullCentral) central_runs.push_back(d.axis);
+      else if (m != GradientMethod::kExact) linearization = true;
+      continue;
+    }
+    if (std::find(exact_rows.begin(), exact_rows.end(), j) != exact_rows.end()) continue;
+    if (d.gradient == ConstraintGradientPath::kFullEvaluation) full_evaluation = true;
+    else linearization = true;
+  }
+  const bool exact_effort = effort == EffortGradient::kNonlinear && roll == GradientMethod::kExact &&
+                            pitch == GradientMethod::kExact;
+  if (!exact_effort && effort == EffortGradient::kNonlinear) {
+    forward_runs.push_back(kLateral);
+    forward_runs.push_back(kLongitudinal);
+  } else if (!exact_effort) {
+    linearization = true;
+  }
+  std::sort(forward_runs.begin(), forward_runs.end());
+  forward_runs.erase(std::unique(forward_runs.begin(), forward_runs.end()), forward_runs.end());
+  std::vector<PerturbationNeed> needs;
+  for (int i = 0; i < kNumDesignVariables; ++i) {
+    if (set.options().skip[static_cast<std::size_t>(i)]) continue;
+    const int sign = ForwardSign(set, i);
+    if (linearization || full_evaluation || !forward_runs.empty()) {
+      needs.push_back({i, sign, linearization, forward_runs, full_evaluation});
+    }
+    if (!central_runs.empty()) {
+      for (int s : {+1, -1}) {
+        if (s == sign && !needs.empty() && needs.back().variable == i && needs.back().sign == s) {
+          auto& runs = needs.back().nonlinear_inputs;
+          runs.insert(runs.end(), central_runs.begin(), central_runs.end());
+        } else {
+          needs.push_back({i, s, false, central_runs, false});
+        }
+      }
+    }
+  }
+  return needs;
+}
+
+}  // namespace
+
 ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll_method,
                                        GradientMethod pitch_method, EffortGradient effort) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -235,6 +297,7 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
   for (std::size_t j : exact_rows)
     if (is_chart(j)) exact_axes.push_back(registry[j].axis);
   if (exact_axes.size() > 1) set.PrefetchSensitivityRuns(exact_axes);
+  set.Prefetch(PerturbationNeeds(set, roll_method, pitch_method, effort, exact_rows));
   for (const ConstraintDefinition& d : registry) {
     if (d.gradient != ConstraintGradientPath::kQuickness || !IsOptimized(set.problem(), d))
       continue;

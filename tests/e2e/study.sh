@@ -81,8 +81,16 @@ if [ -n "$mpi" ]; then
     [ -f mpikill.csv ] && [ "$(grep -c '' mpikill.csv)" -ge 6 ] && break
     sleep 0.05
   done
-  pkill -9 -f -- "-o mpikill.csv" 2>/dev/null
+  # Kill one rank (not mpirun): Open MPI then ends the whole job. Wait until every rank is gone
+  # (mpirun may return before the last rank has exited and let go of the CSV's lock).
+  ranks() { pgrep -f -- "^$exe study .*-o mpikill.csv" || true; }
+  victim=$(ranks | tail -n 1)
+  [ -n "$victim" ] && kill -9 "$victim"
+  for _ in $(seq 1 200); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+  kill -9 "$pid" 2>/dev/null
   wait "$pid" 2>/dev/null
+  for _ in $(seq 1 200); do [ -z "$(ranks)" ] && break; sleep 0.1; done
+  [ -z "$(ranks)" ] || { fail "ranks of the killed MPI job are still running: $(ranks | tr '\n' ' ')"; pkill -9 -f -- "^$exe study .*-o mpikill.csv"; sleep 1; }
   ok "resume after a rank died" "$exe" study "${lhs[@]}" -o mpikill.csv --resume --quiet
   cmp -s full.csv mpikill.csv || fail "the MPI run resumed after a rank died differs from the uninterrupted one"
 fi
