@@ -56,7 +56,7 @@ void BM_StudyRowOverhead(benchmark::State& state) {
   const std::string path = std::string(dir) + "/rows.csv";
   {
     sessions::StudyCsvWriter w(path, StudyCsvHeader(plan.spec(), p), plan,
-                               sessions::StudyCsvMode::kNew);
+                               sessions::StudyCsvMode::kNew, "bench");
     long long i = 0;
     for (auto _ : state) {
       row.index = i % plan.size();
@@ -66,6 +66,7 @@ void BM_StudyRowOverhead(benchmark::State& state) {
     }
   }
   std::remove(path.c_str());
+  std::remove((path + ".basis").c_str());
   ::rmdir(dir);
 }
 BENCHMARK(BM_StudyRowOverhead)->Unit(benchmark::kMicrosecond)->Iterations(5000);

@@ -579,7 +579,7 @@ void Check(const Reader& r, const Pointer& p, const Session& s) {
       }
     }
     try {
-      ValidateStudy(s.studies[i].spec, bounds);
+      ValidateStudy(s.studies[i].spec, nullptr);  // its form; the bounds when it is run
     } catch (const std::invalid_argument& e) {
       // "variables[1].count: must be ..." names a place within the study: point at it.
       const std::string message = e.what();

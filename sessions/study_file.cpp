@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <Eigen/Dense>
@@ -43,6 +44,36 @@ std::optional<double> NumberOf(const std::string& field) {
 
 }  // namespace
 
+std::string StudyBasis(const Session& session, const StudySpec& spec,
+                       const std::string& session_path) {
+  // The session without what does not change a row (its name, history, notes, view, studies, the
+  // start of its design history), in its one serialized form.
+  Session b = session;
+  b.name.clear();
+  b.history.clear();
+  b.notes.clear();
+  b.view = nlohmann::json::object();
+  b.studies.clear();
+  b.initial_design = b.design;
+  b.links = Session::DefaultLinks();
+  if (spec.kind != StudyKind::kMultistart) b.optimizer = OptimizerSettings{};
+  std::string text = SerializeSession(b);
+  if (session.spec_file) {
+    std::string spec_path = *session.spec_file;
+    if (!spec_path.empty() && spec_path[0] != '/' && !session_path.empty())
+      spec_path = FolderOf(session_path) + "/" + spec_path;
+    try {
+      text += ReadWholeFile(spec_path, "spec file");
+    } catch (const FileError&) {
+      text += "unreadable spec file " + spec_path;
+    }
+  }
+  // FNV-1a, 64 bits.
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
+  return fmt::format("{:016x}", h);
+}
+
 StudyCsvRows ReadStudyCsv(const std::string& path) {
   const std::string text = ReadWholeFile(path, "study CSV");
   StudyCsvRows rows;
@@ -67,26 +98,39 @@ StudyCsvRows ReadStudyCsv(const std::string& path) {
 }
 
 StudyCsvWriter::StudyCsvWriter(std::string path, std::string header, const StudyPlan& plan,
-                               StudyCsvMode mode)
-    : path_(std::move(path)), header_(std::move(header)) {
-  // The advisory lock: a second run writing the same file would interleave rows.
+                               StudyCsvMode mode, std::string basis)
+    : path_(std::move(path)), header_(std::move(header)), basis_(std::move(basis)) {
+  // The advisory lock: a second run writing the same file would interleave rows. The lock file
+  // is removed when the writer goes, so a lock taken on a file that was just removed is taken
+  // again on the file now at the path (otherwise two runs could each hold "the" lock).
   const std::string lock_path = path_ + ".lock";
-  lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-  if (lock_fd_ < 0) {
-    throw FileError(fmt::format("Cannot create the study CSV '{}': {}.", path_, std::strerror(errno)));
+  for (int attempt = 0; attempt < 100 && lock_fd_ < 0; ++attempt) {
+    const int fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd < 0) {
+      throw FileError(
+          fmt::format("Cannot create the study CSV '{}': {}.", path_, std::strerror(errno)));
+    }
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd);
+      throw FileError(fmt::format(
+          "The study CSV '{}' is being written by another rotorhq study (it holds '{}').", path_,
+          lock_path));
+    }
+    struct stat held {}, now {};
+    if (::fstat(fd, &held) == 0 && ::stat(lock_path.c_str(), &now) == 0 &&
+        held.st_ino == now.st_ino && held.st_dev == now.st_dev) {
+      lock_fd_ = fd;
+    } else {
+      ::close(fd);
+    }
   }
-  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
-    ::close(lock_fd_);
-    lock_fd_ = -1;
-    throw FileError(fmt::format(
-        "The study CSV '{}' is being written by another rotorhq study (it holds '{}').", path_,
-        lock_path));
-  }
+  if (lock_fd_ < 0) throw FileError(fmt::format("Cannot lock the study CSV '{}'.", path_));
   try {
     Load(plan, mode);
   } catch (...) {
-    // A constructor that throws has no destructor run: give the lock back here.
+    // A constructor that throws has no destructor run: give the lock back (and its file) here.
     if (fd_ >= 0) ::close(fd_);
+    ::unlink(lock_path.c_str());
     ::close(lock_fd_);
     throw;
   }
@@ -97,22 +141,48 @@ void StudyCsvWriter::Load(const StudyPlan& plan, StudyCsvMode mode) {
   StudyCsvRows old;
   if (exists) old = ReadStudyCsv(path_);
   const bool has_rows = !old.lines.empty() || old.torn_last_line;
-  if (exists && has_rows && mode == StudyCsvMode::kNew) {
+  const bool empty = !exists || (old.header.empty() && !has_rows);
+  if (!empty && mode != StudyCsvMode::kOverwrite && old.header != header_) {
+    throw FileError(fmt::format(
+        "The file '{}' is not this study's CSV (its first line is not this study's header: another "
+        "study's inputs or constraints, or not a study CSV); it was left as it is, give another file "
+        "with -o or --overwrite.",
+        path_));
+  }
+  if (has_rows && mode == StudyCsvMode::kNew) {
     throw FileError(fmt::format(
         "The study CSV '{}' already has {} row(s); --resume continues that run, --overwrite starts "
         "it again, or give another file with -o.",
         path_, old.lines.size()));
   }
-  if (mode != StudyCsvMode::kResume || !exists || (old.header.empty() && !has_rows)) {
+  const std::string basis_path = path_ + ".basis";
+  if (mode != StudyCsvMode::kResume || empty) {
+    // What the rows are computed for, beside them, before the first row.
+    WriteFileAtomically(basis_path, "rotorhq study basis " + basis_ + "\n", "study basis file",
+                        {.overwrite = true, .keep_backup = false});
     OpenForAppend(true);
     return;
   }
-  if (old.header != header_) {
-    throw FileError(fmt::format(
-        "The study CSV '{}' was written by another study (its header differs: other inputs or "
-        "constraints); it was left as it is, give another file with -o or --overwrite.",
-        path_));
+  if (has_rows) {
+    std::string recorded;
+    try {
+      recorded = ReadFileLimited(basis_path, "study basis file", 4096);
+    } catch (const FileError&) {
+      throw FileError(fmt::format(
+          "The study CSV '{}' has rows but no '{}' saying what they were computed for; it was left "
+          "as it is, --overwrite starts it again.",
+          path_, basis_path));
+    }
+    if (recorded != "rotorhq study basis " + basis_ + "\n") {
+      throw FileError(fmt::format(
+          "The study CSV '{}' was computed for another design, aircraft or problem than the "
+          "session's now (its '{}' differs); resuming would mix the two: it was left as it is, "
+          "--overwrite starts it again.",
+          path_, basis_path));
+    }
   }
+  const auto header_fields = SplitCsvLine(header_);
+  const std::size_t num_fields = header_fields ? header_fields->size() : 0;
   const std::size_t num_inputs = StudyInputNames(plan.spec()).size();
   std::vector<std::string> kept;
   for (std::size_t n = 0; n < old.lines.size(); ++n) {
@@ -120,7 +190,7 @@ void StudyCsvWriter::Load(const StudyPlan& plan, StudyCsvMode mode) {
     const auto fields = SplitCsvLine(line);
     const std::size_t line_no = n + 2;
     long long index = -1;
-    bool ok = fields && fields->size() > num_inputs;
+    bool ok = fields && fields->size() == num_fields;
     if (ok) {
       try {
         std::size_t used = 0;
@@ -131,9 +201,23 @@ void StudyCsvWriter::Load(const StudyPlan& plan, StudyCsvMode mode) {
       }
     }
     if (!ok || index < 0 || index >= plan.size()) {
-      throw FileError(fmt::format("The study CSV '{}' line {}: not a row of this study (its index "
-                                  "is missing or outside 0..{}); it was left as it is.",
-                                  path_, line_no, plan.size() - 1));
+      throw FileError(fmt::format("The study CSV '{}' line {}: not a row of this study ({}); it was "
+                                  "left as it is.",
+                                  path_, line_no,
+                                  !fields || fields->size() != num_fields
+                                      ? fmt::format("{} fields where the header has {}",
+                                                    fields ? fields->size() : 0, num_fields)
+                                      : fmt::format("its index is not one of 0..{}", plan.size() - 1)));
+    }
+    // Every field but the status and the message is a number or empty.
+    for (std::size_t k = 1; k < fields->size(); ++k) {
+      const std::string& name = (*header_fields)[k];
+      if (name == "status" || name == "message" || (*fields)[k].empty()) continue;
+      if (!NumberOf((*fields)[k])) {
+        throw FileError(fmt::format("The study CSV '{}' line {}: \"{}\" is not a number ({}); it "
+                                    "was left as it is.",
+                                    path_, line_no, (*fields)[k], name));
+      }
     }
     const std::vector<double> x = plan.Inputs(index);
     for (std::size_t j = 0; j < num_inputs; ++j) {
@@ -189,28 +273,45 @@ void StudyCsvWriter::OpenForAppend(bool truncate) {
 }
 
 void StudyCsvWriter::Append(long long index, const std::string& line) {
+  if (!failure_.empty()) throw FileError(failure_);
+  const off_t good = ::lseek(fd_, 0, SEEK_END);
   if (!WriteAll(fd_, line + "\n")) {
-    throw FileError(fmt::format("Cannot write the study CSV '{}': {}; the rows written so far are "
-                                "kept (--resume continues).",
-                                path_, std::strerror(errno)));
+    failure_ = fmt::format("Cannot write the study CSV '{}': {}; the rows written before are kept "
+                           "(--resume continues).",
+                           path_, std::strerror(errno));
+    if (good >= 0 && ::ftruncate(fd_, good) != 0) {
+      // The partial row stays; --resume then drops it as torn.
+    }
+    throw FileError(failure_);
   }
   done_.insert(index);
-  if (Now() - last_sync_ >= 1.0) {
-    ::fdatasync(fd_);
-    last_sync_ = Now();
+  if (Now() - last_sync_ >= 1.0) Sync();
+}
+
+void StudyCsvWriter::Sync() {
+  if (::fdatasync(fd_) != 0 && errno != EINVAL) {
+    failure_ = fmt::format("Cannot write the study CSV '{}' to disk: {}; --resume continues.",
+                           path_, std::strerror(errno));
+    throw FileError(failure_);
   }
+  last_sync_ = Now();
 }
 
 StudyCsvRows StudyCsvWriter::Finish() {
-  ::fdatasync(fd_);
+  if (!failure_.empty()) throw FileError(failure_);
+  Sync();
   StudyCsvRows rows = ReadStudyCsv(path_);
-  std::stable_sort(rows.lines.begin(), rows.lines.end(),
-                   [](const std::string& a, const std::string& b) { return IndexOf(a) < IndexOf(b); });
-  std::string text = header_ + "\n";
-  for (const std::string& l : rows.lines) text += l + "\n";
+  const auto by_index = [](const std::string& a, const std::string& b) {
+    return IndexOf(a) < IndexOf(b);
+  };
   ::close(fd_);
   fd_ = -1;
-  WriteFileAtomically(path_, text, "study CSV", {.overwrite = true, .keep_backup = false});
+  if (!std::is_sorted(rows.lines.begin(), rows.lines.end(), by_index)) {
+    std::stable_sort(rows.lines.begin(), rows.lines.end(), by_index);
+    std::string text = header_ + "\n";
+    for (const std::string& l : rows.lines) text += l + "\n";
+    WriteFileAtomically(path_, text, "study CSV", {.overwrite = true, .keep_backup = false});
+  }
   return rows;
 }
 
@@ -278,7 +379,7 @@ nlohmann::json StudySummary(const StudySpec& spec, long long planned, const Stud
   s["points"] = planned;
   s["done"] = table.size();
   std::map<std::string, int> by_status;
-  int feasible = 0, level1 = 0, evaluated = 0;
+  int feasible = 0, level1 = 0, evaluated = 0, determined = 0, undetermined = 0;
   std::optional<std::size_t> best;
   double best_objective = 0;
   Eigen::MatrixXd x(static_cast<Eigen::Index>(table.size()), static_cast<Eigen::Index>(inputs.size()));
@@ -294,7 +395,12 @@ nlohmann::json StudySummary(const StudySpec& spec, long long planned, const Stud
     ++evaluated;
     const bool f = field(row, "feasible") == "1";
     feasible += f;
-    level1 += field(row, "level") == "1";
+    if (field(row, "level").empty()) {
+      ++undetermined;
+    } else {
+      ++determined;
+      level1 += field(row, "level") == "1";
+    }
     objective[r] = NumberOf(field(row, "objective"));
     if (f && objective[r] && (!best || *objective[r] < best_objective)) {
       best = r;
@@ -304,12 +410,17 @@ nlohmann::json StudySummary(const StudySpec& spec, long long planned, const Stud
   s["by_status"] = by_status;
   s["evaluated"] = evaluated;
   s["feasible"] = feasible;
+  // The design's Level (the worst of the optimized criteria graded in Levels) where it is known:
+  // over the rows whose Level is determined; the others are counted, not guessed.
   s["level1"] = level1;
-  s["level1_fraction"] = table.empty() ? 0.0 : static_cast<double>(level1) / table.size();
-  if (spec.kind == StudyKind::kMonteCarlo) {
-    // Every point counts: one that could not be evaluated is not shown to be Level 1.
-    s["probability_of_leaving_level1"] =
-        table.empty() ? 0.0 : 1.0 - static_cast<double>(level1) / table.size();
+  s["level_determined"] = determined;
+  s["level_undetermined"] = undetermined;
+  s["not_evaluated"] = static_cast<int>(table.size()) - evaluated;
+  if (determined > 0) {
+    s["level1_fraction"] = static_cast<double>(level1) / determined;
+    if (spec.kind == StudyKind::kMonteCarlo) {
+      s["probability_of_leaving_level1"] = 1.0 - static_cast<double>(level1) / determined;
+    }
   }
   if (best) {
     nlohmann::json b = {{"index", std::stoll(table[*best][0])}, {"objective", best_objective}};
@@ -328,11 +439,12 @@ nlohmann::json StudySummary(const StudySpec& spec, long long planned, const Stud
   if (rank) sens["objective"] = Sensitivity(inputs, x, objective);
   for (const std::string& c : constraints) {
     std::vector<std::optional<double>> g(table.size());
-    int known = 0, outside = 0, leaves = 0;
+    int known = 0, outside = 0, leaves = 0, graded = 0;
     double lo = 0, hi = 0;
     for (std::size_t r = 0; r < table.size(); ++r) {
       g[r] = NumberOf(field(table[r], "g:" + c));
       const auto level = NumberOf(field(table[r], "level:" + c));
+      if (level) ++graded;
       if (level && *level > 1) ++leaves;
       if (!g[r]) continue;
       lo = known ? std::min(lo, *g[r]) : *g[r];
@@ -346,7 +458,8 @@ nlohmann::json StudySummary(const StudySpec& spec, long long planned, const Stud
       e["max_g"] = hi;
       e["violated_fraction"] = static_cast<double>(outside) / known;
     }
-    if (!table.empty()) e["beyond_level1_fraction"] = static_cast<double>(leaves) / table.size();
+    // Over the rows where the criterion has a Level (none for stability margins, attitude holds).
+    if (graded) e["beyond_level1_fraction"] = static_cast<double>(leaves) / graded;
     cj[c] = e;
     if (rank) sens["g:" + c] = Sensitivity(inputs, x, g);
   }

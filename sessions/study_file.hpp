@@ -4,8 +4,9 @@
 /// and the summary a session keeps of it.
 ///
 /// Nothing is lost: each row is written to the file as soon as it is computed (one write of the
-/// whole line, so a killed process leaves at most a torn last line), and the file is fsync'ed at
-/// least every second and at the end, so a power cut loses at most the last second's rows. A run
+/// whole line, so a killed process leaves at most a torn last line), and the file is fsync'ed
+/// with a row when a second has passed since the last sync, and at the end: a power cut loses at
+/// most the rows written since the last sync. A run
 /// resumed with --resume reads the rows already there (a torn last line is dropped), checks that
 /// they belong to this study (the same header; each row's inputs those the study draws for its
 /// index) and skips their points. At the end the rows are sorted by index and the file is replaced
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "core/optimize/study.hpp"
+#include "sessions/session.hpp"
 
 namespace rotorhq::sessions {
 
@@ -36,6 +38,12 @@ struct StudyCsvRows {
   bool torn_last_line = false;
 };
 
+/// What a study's rows depend on besides the study's own description: the session's aircraft,
+/// design, bounds, problem settings and (for multi-start) optimizer settings, and the text of its
+/// custom spec file (`session_path` locates it), as a 64-bit hash in hex.
+std::string StudyBasis(const Session& session, const StudySpec& spec,
+                       const std::string& session_path);
+
 /// Reads the study CSV `path` (FileError if it cannot be read).
 StudyCsvRows ReadStudyCsv(const std::string& path);
 
@@ -47,7 +55,10 @@ class StudyCsvWriter {
   /// is out of range or given twice, or whose inputs are not the ones the study draws for it (line
   /// number given); a file that cannot be created, or that another process is writing (an advisory
   /// lock is held while the writer lives).
-  StudyCsvWriter(std::string path, std::string header, const StudyPlan& plan, StudyCsvMode mode);
+  /// `basis` says what the rows are computed for (StudyBasis): kept beside the CSV as
+  /// CSV.basis; resuming rows computed for another basis is refused.
+  StudyCsvWriter(std::string path, std::string header, const StudyPlan& plan, StudyCsvMode mode,
+                 std::string basis);
   ~StudyCsvWriter();
   StudyCsvWriter(const StudyCsvWriter&) = delete;
   StudyCsvWriter& operator=(const StudyCsvWriter&) = delete;
@@ -67,8 +78,11 @@ class StudyCsvWriter {
  private:
   void Load(const StudyPlan& plan, StudyCsvMode mode);
   void OpenForAppend(bool truncate);
+  void Sync();
   std::string path_;
   std::string header_;
+  std::string basis_;
+  std::string failure_;  // a write failed: no further row is written
   int fd_ = -1;
   int lock_fd_ = -1;
   std::set<long long> done_;

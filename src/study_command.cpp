@@ -88,7 +88,13 @@ StudyVariable ParseVary(const std::string& v, bool grid) {
   out.name = v.substr(0, eq);
   out.lower = ParseNumber(parts[0], "--vary", v);
   out.upper = ParseNumber(parts[1], "--vary", v);
-  if (grid) out.count = static_cast<int>(ParseNumber(parts[2], "--vary", v));
+  if (grid) {
+    const double n = ParseNumber(parts[2], "--vary", v);
+    if (n != std::floor(n) || n < 0 || n > 1e6) {
+      throw UsageError(fmt::format("--vary '{}': the count \"{}\" is not a whole number of points.", v, parts[2]));
+    }
+    out.count = static_cast<int>(n);
+  }
   return out;
 }
 
@@ -153,6 +159,11 @@ StudySpec SpecFromOptions(const StudyOptions& o, const Case& c) {
   const bool described = !o.kind.empty() || !o.vary.empty() || !o.param.empty() || o.points ||
                          o.seed || o.max_iterations;
   if (!o.study.empty()) {
+    if (!o.name.empty()) {
+      throw UsageError(fmt::format("--name names a new study; --study '{}' runs one the session "
+                                   "describes: give one or the other.",
+                                   o.study));
+    }
     if (described) {
       throw UsageError(fmt::format(
           "--study '{}' runs the study the session describes; --kind, --vary, --param, --points, "
@@ -192,10 +203,16 @@ StudySpec SpecFromOptions(const StudyOptions& o, const Case& c) {
   // A grid's points are its counts' product: the field stays 0, as the session file has it.
   if (*kind != StudyKind::kGrid) spec.points = o.points.value_or(*kind == StudyKind::kMultistart ? 8 : 100);
   if (o.seed) {
+    if (*kind == StudyKind::kGrid) throw UsageError("--seed is not an option of a grid: it draws nothing.");
     if (*o.seed < 0 || *o.seed > (1LL << 53)) throw UsageError("--seed must be from 0 to 2^53.");
     spec.seed = static_cast<std::uint64_t>(*o.seed);
   }
-  if (o.max_iterations) spec.max_iterations = *o.max_iterations;
+  if (o.max_iterations) {
+    if (*kind != StudyKind::kMultistart) {
+      throw UsageError("--max-iterations is an option of a multistart study, which runs optimizations.");
+    }
+    spec.max_iterations = *o.max_iterations;
+  }
   spec.name = o.name.empty() ? DefaultName(spec) : o.name;
   if (!o.csv.empty()) {
     spec.csv = o.csv;
@@ -205,6 +222,11 @@ StudySpec SpecFromOptions(const StudyOptions& o, const Case& c) {
     spec.csv = Slug(spec.name) + ".csv";
   }
   for (const auto& s : c.session.studies) {
+    if (s.spec.name != spec.name && s.spec.csv == spec.csv) {
+      throw UsageError(fmt::format("The study \"{}\" of the session already writes its rows to '{}'; "
+                                   "give this one another file with -o.",
+                                   s.spec.name, spec.csv));
+    }
     if (s.spec.name == spec.name && !(s.spec == spec)) {
       throw UsageError(fmt::format(
           "The session already has a study \"{}\" with another description; run it with --study "
@@ -221,6 +243,34 @@ std::string CsvPathOnDisk(const StudySpec& spec, const Case& c) {
   const std::filesystem::path p(spec.csv);
   if (p.is_absolute() || c.session_path.empty()) return spec.csv;
   return (std::filesystem::path(sessions::FolderOf(c.session_path)) / p).string();
+}
+
+// What would fail only after the points: the picture's target and form, the session's folder,
+// and a CSV that is the session file itself.
+void CheckBeforeRunning(const StudyOptions& o, const Case& c, const StudySpec& spec) {
+  namespace fs = std::filesystem;
+  const std::string csv = CsvPathOnDisk(spec, c);
+  std::error_code ec;
+  if (!c.session_path.empty() && fs::equivalent(csv, c.session_path, ec)) {
+    throw UsageError(fmt::format("-o '{}' is the session file itself: the rows need a file of their own.", spec.csv));
+  }
+  if (!o.svg.empty()) {
+    if (spec.kind != StudyKind::kMonteCarlo && spec.variables.size() < 2) {
+      throw UsageError(fmt::format("--svg draws a map of two variables; study \"{}\" varies one.", spec.name));
+    }
+    const std::string dir = sessions::FolderOf(o.svg);
+    if (::access(dir.c_str(), W_OK) != 0) {
+      throw UsageError(fmt::format("--svg '{}': the folder '{}' does not exist or cannot be written.", o.svg, dir));
+    }
+  }
+  if (!c.session_path.empty()) {
+    const std::string dir = sessions::FolderOf(c.session_path);
+    if (::access(dir.c_str(), W_OK) != 0) {
+      throw UsageError(fmt::format("The session's folder '{}' cannot be written: the study's summary "
+                                   "could not be saved in '{}'.",
+                                   dir, c.session_path));
+    }
+  }
 }
 
 struct Progress {
@@ -254,6 +304,9 @@ int RunStudy(const StudyOptions& o) {
         "without mpirun.",
         LaunchedJobSize()));
   }
+  if (under_mpi && o.threads) {
+    throw UsageError("--threads is for one machine; under mpirun each rank computes on one thread (give mpirun -n instead).");
+  }
   std::unique_ptr<MpiJob> job;
   if (under_mpi) job = std::make_unique<MpiJob>();
   const int rank = job ? job->rank() : 0;
@@ -276,13 +329,20 @@ int RunStudy(const StudyOptions& o) {
       error = e.what();
     } catch (const std::invalid_argument& e) {  // FileError, the validators
       error = e.what();
+    } catch (const std::exception& e) {
+      if (!job) throw;
+      error = fmt::format("internal error: {}", e.what());  // every rank must still agree below
     }
     if (!job) {
       if (!error.empty()) throw UsageError(error);
       return true;
     }
     if (job->AllOk(error.empty())) return true;
-    if (!error.empty()) fmt::print(stderr, "rotorhq: {}\n", error);
+    // Every rank usually fails alike: rank 0 says it once; another rank speaks only for itself.
+    const bool root_failed = !job->RootOk(error.empty());
+    if (!error.empty() && (rank == 0 || !root_failed)) {
+      fmt::print(stderr, "rotorhq: {}{}\n", rank == 0 ? "" : fmt::format("rank {}: ", rank), error);
+    }
     return false;
   };
   if (!attempt([&] {
@@ -298,6 +358,7 @@ int RunStudy(const StudyOptions& o) {
         } catch (const std::invalid_argument& e) {
           throw UsageError(fmt::format("Study \"{}\": {}", spec->name, e.what()));
         }
+        CheckBeforeRunning(o, *c, *spec);
         problem = MakeProblem(*c, ProblemOptions{});
         plan.emplace(*spec, c->session.bounds);
         if (!o.svg_constraint.empty() && !problem->constraints.Find(o.svg_constraint)) {
@@ -313,7 +374,8 @@ int RunStudy(const StudyOptions& o) {
           const auto mode = o.resume      ? sessions::StudyCsvMode::kResume
                             : o.overwrite ? sessions::StudyCsvMode::kOverwrite
                                           : sessions::StudyCsvMode::kNew;
-          writer = std::make_unique<sessions::StudyCsvWriter>(csv_path, header, *plan, mode);
+          writer = std::make_unique<sessions::StudyCsvWriter>(
+              csv_path, header, *plan, mode, sessions::StudyBasis(c->session, *spec, c->session_path));
         }
       })) {
     return kExitUsage;
@@ -343,9 +405,32 @@ int RunStudy(const StudyOptions& o) {
     sessions::InstallStopSignalHandlers();
     sessions::InstallInterruptHandler();
   }
+  std::atomic<double> compute_seconds{0.0};
   auto compute = [&](long long i) {
-    return StudyCsvLine(RunStudyPoint(*problem, c->design(), c->session.bounds,
-                                      c->session.optimizer, *plan, i));
+    const double t = ThreadCpuSeconds();
+    std::string line;
+    try {
+      line = StudyCsvLine(RunStudyPoint(*problem, c->design(), c->session.bounds,
+                                        c->session.optimizer, *plan, i));
+    } catch (const std::exception& e) {  // out of memory: the other ranks would wait forever
+      if (job) {
+        fmt::print(stderr, "rotorhq: rank {}: point {}: {}\n", rank, i, e.what());
+        job->Abort(70);
+      }
+      StudyRow r;  // on threads: a row that says so
+      r.index = i;
+      r.inputs = plan->Inputs(i);
+      r.g.assign(problem->constraints.size(), std::nullopt);
+      r.levels.assign(problem->constraints.size(), std::nullopt);
+      r.multistart = spec->kind == StudyKind::kMultistart;
+      r.status = "internal error";
+      r.message = e.what();
+      line = StudyCsvLine(r);
+    }
+    double expected = compute_seconds.load();
+    while (!compute_seconds.compare_exchange_weak(expected, expected + ThreadCpuSeconds() - t)) {
+    }
+    return line;
   };
   Progress progress;
   progress.quiet = o.quiet || o.json;
@@ -364,9 +449,10 @@ int RunStudy(const StudyOptions& o) {
             fmt::print(stderr, "rotorhq: {}\n", e.what());
             job->Abort(kExitUsage);
           }
+          // Evaluated (its feasible field set): ok, or an optimizer's ending of a multi-start.
           const auto f = SplitCsvLine(line);
-          progress.Row(f && f->size() > 1 + plan->Inputs(i).size() &&
-                       (*f)[1 + plan->Inputs(i).size()] == "ok");
+          const std::size_t feasible_col = 2 + plan->Inputs(i).size();
+          progress.Row(f && f->size() > feasible_col && !(*f)[feasible_col].empty());
         },
         [] { return sessions::StopRequested(); });
   } else {
@@ -399,8 +485,15 @@ int RunStudy(const StudyOptions& o) {
   const bool complete = static_cast<long long>(rows.lines.size()) == plan->size();
   sessions::StudyRunInfo info{wall, processes, threads, spec->csv};
   const nlohmann::json summary = sessions::StudySummary(*spec, plan->size(), rows, info);
+  const long long computed = job ? mpi_stats.points : progress.done;
+  // A resume that computed nothing leaves the session's summary (and its run's time) as it was.
+  bool unchanged = false;
+  for (const auto& st : c->session.studies) {
+    unchanged = unchanged || (computed == 0 && st.spec == *spec && st.summary.contains("done") &&
+                              st.summary["done"] == rows.lines.size());
+  }
   std::string saved;
-  if (!c->session_path.empty()) {
+  if (!c->session_path.empty() && !unchanged) {
     sessions::Session session = c->session;
     bool found = false;
     for (auto& s : session.studies) {
@@ -421,26 +514,27 @@ int RunStudy(const StudyOptions& o) {
     sessions::WriteFileAtomically(o.svg, text, "SVG file", {.overwrite = true, .keep_backup = false});
     svg_note = o.svg;
   }
-  const long long computed = job ? mpi_stats.points : progress.done;
-  const double per_point = computed > 0 ? wall * processes * threads / computed : 0.0;
+  // A point's cost: its CPU time (this process's points; under MPI the wall time's share).
+  const double per_point = computed <= 0 ? 0.0
+                           : job         ? wall * processes / computed
+                                         : compute_seconds.load() / computed;
   if (o.json) {
-    Json j;
-    j["study"] = spec->name;
-    j["kind"] = std::string(ToString(spec->kind));
-    j["csv"] = csv_path;
-    j["complete"] = complete;
-    j["computed"] = computed;
-    j["wall_s"] = wall;
-    j["processes"] = processes;
-    j["threads_per_process"] = threads;
-    j["points_per_s"] = computed / std::max(1e-9, wall);
+    Json j = {{"study", spec->name},
+              {"kind", std::string(ToString(spec->kind))},
+              {"csv", csv_path},
+              {"complete", complete},
+              {"computed", computed},
+              {"wall_s", wall},
+              {"processes", processes},
+              {"threads_per_process", threads},
+              {"points_per_s", computed / std::max(1e-9, wall)}};
     if (job) j["mpi_seconds_per_point"] = computed ? mpi_stats.mpi_seconds / computed : 0.0;
     j["summary"] = Json::parse(summary.dump());
     if (!saved.empty()) j["session"] = saved;
     if (!svg_note.empty()) j["svg"] = svg_note;
     fmt::print("{}\n", j.dump(2));
   } else if (!o.quiet) {
-    fmt::print("\n{} {} points in {:.1f} s ({:.2f} points/s, {:.3f} s of a core per point){}\n",
+    fmt::print("\n{} {} points in {:.1f} s ({:.2f} points/s, {:.3f} s of CPU per point){}\n",
                complete ? "Done:" : "Stopped:", computed, wall, computed / std::max(1e-9, wall),
                per_point,
                job ? fmt::format("; MPI layer {:.3f} ms per point ({:.3f} % of a point)",

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <deque>
@@ -42,6 +43,7 @@ int LaunchedJobSize() {
 bool MpiAvailable() { return false; }
 MpiJob::MpiJob() { throw std::runtime_error("this rotorhq was built without MPI"); }
 bool MpiJob::AllOk(bool ok) const { return ok; }
+bool MpiJob::RootOk(bool ok) const { return ok; }
 void MpiJob::Abort(int code) const { std::exit(code); }
 MpiRunStats MpiJob::Run(const std::vector<long long>&, const std::function<std::string(long long)>&,
                         const std::function<void(long long, const std::string&)>&,
@@ -160,6 +162,11 @@ MpiJob::MpiJob() {
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  if (provided < MPI_THREAD_FUNNELED) {
+    // Rank 0 computes on a thread of its own while its main thread calls MPI.
+    if (rank_ == 0) std::fprintf(stderr, "rotorhq: this MPI does not allow threads (MPI_THREAD_FUNNELED).\n");
+    MPI_Abort(MPI_COMM_WORLD, 2);
+  }
   // A non-null pointer whose deleter finalizes: the job ends with the object, exactly once.
   static int token = 0;
   finalize_ = {&token, [](void*) { MPI_Finalize(); }};
@@ -169,6 +176,12 @@ bool MpiJob::AllOk(bool ok) const {
   int mine = ok ? 1 : 0, all = 0;
   MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
   return all == 1;
+}
+
+bool MpiJob::RootOk(bool ok) const {
+  int flag = ok ? 1 : 0;
+  MPI_Bcast(&flag, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  return flag == 1;
 }
 
 void MpiJob::Abort(int code) const {

@@ -43,6 +43,8 @@ class MpiJob {
   int size() const { return size_; }
   /// True on every rank when `ok` is true on every rank (a collective).
   bool AllOk(bool ok) const;
+  /// Rank 0's `ok`, on every rank (a collective).
+  bool RootOk(bool ok) const;
   /// Ends the whole job at once (a failure on one rank that the others cannot learn of).
   [[noreturn]] void Abort(int code) const;
   /// Computes `indices` over the ranks (a collective: every rank calls it with the same indices).

@@ -19,7 +19,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kCategories = 6;
 const char* const kLevelFill[kCategories] = {"#bdbdbd", "#66bb6a", "#ffca28", "#ef5350",
                                              "#a5d6a7", "#b39ddb"};
-const char* const kLevelName[kCategories] = {"not evaluated",     "Level 1",
+const char* const kLevelName[kCategories] = {"no value",          "Level 1",
                                              "Level 2",           "Level 3",
                                              "g <= 0 (no Level)", "g > 0 (no Level)"};
 

@@ -136,7 +136,10 @@ const UncertainQuantity* FindUncertainQuantity(std::string_view name) {
   return nullptr;
 }
 
-void ValidateStudy(const StudySpec& spec, const DesignBounds& bounds) {
+void ValidateStudy(const StudySpec& spec, const DesignBounds& bounds) { ValidateStudy(spec, &bounds); }
+
+void ValidateStudy(const StudySpec& spec, const DesignBounds* bounds) {
+  auto number = [](double x) { return std::isfinite(x) && std::abs(x) <= kMaxStudyMagnitude; };
   if (spec.name.empty()) Fail("name", "must not be empty");
   if (spec.csv.empty()) Fail("csv", "must name the file the rows go to");
   std::set<std::string> seen;
@@ -160,10 +163,13 @@ void ValidateStudy(const StudySpec& spec, const DesignBounds& bounds) {
              fmt::format("unknown design variable \"{}\" (expected one of: {})", v.name, DesignNames()));
       }
       if (!seen.insert(v.name).second) Fail(at + ".name", fmt::format("\"{}\" is listed twice", v.name));
-      if (!std::isfinite(v.lower) || !std::isfinite(v.upper) || !(v.lower < v.upper)) {
-        Fail(at, fmt::format("lower ({:g}) must be below upper ({:g})", v.lower, v.upper));
+      if (!number(v.lower) || !number(v.upper) || !(v.lower < v.upper)) {
+        Fail(at, fmt::format("lower ({:g}) must be below upper ({:g}), both finite and within "
+                             "+-{:g}",
+                             v.lower, v.upper, kMaxStudyMagnitude));
       }
-      const double lo = bounds.lower[*index], hi = bounds.upper[*index];
+      const double lo = bounds ? bounds->lower[*index] : v.lower;
+      const double hi = bounds ? bounds->upper[*index] : v.upper;
       if (v.lower < lo || v.upper > hi) {
         Fail(at, fmt::format("the range [{:g}, {:g}] {} leaves {}'s bounds [{:g}, {:g}]", v.lower,
                              v.upper, DesignTable()[*index].unit, v.name, lo, hi));
@@ -187,7 +193,9 @@ void ValidateStudy(const StudySpec& spec, const DesignBounds& bounds) {
                                        p.name, QuantityNames(), DesignNames()));
       }
       if (!seen.insert(p.name).second) Fail(at + ".name", fmt::format("\"{}\" is listed twice", p.name));
-      if (!std::isfinite(p.a) || !std::isfinite(p.b)) Fail(at, "its numbers must be finite");
+      if (!number(p.a) || !number(p.b)) {
+        Fail(at, fmt::format("its numbers must be finite and within +-{:g}", kMaxStudyMagnitude));
+      }
       if (p.distribution == Distribution::kNormal && !(p.b > 0)) {
         Fail(at + ".sd", fmt::format("the standard deviation must be positive, not {:g}", p.b));
       }
@@ -195,6 +203,17 @@ void ValidateStudy(const StudySpec& spec, const DesignBounds& bounds) {
         Fail(at, fmt::format("lower ({:g}) must be below upper ({:g})", p.a, p.b));
       }
     }
+  }
+  if (seen.count("lock_number") && seen.count("blade_inertia")) {
+    Fail("parameters", "lock_number and blade_inertia both set the blade inertia: draw one of them");
+  }
+  // What a kind does not use stays at its default, as the session file (which leaves it out) has it.
+  if (spec.kind == StudyKind::kGrid && (spec.points != 0 || spec.seed != 1)) {
+    Fail(spec.points != 0 ? "points" : "seed",
+         "a grid has neither a point count (its counts' product) nor a seed (it draws nothing)");
+  }
+  if (spec.kind != StudyKind::kMultistart && spec.max_iterations != StudySpec{}.max_iterations) {
+    Fail("max_iterations", "only a multistart study runs optimizations");
   }
   if (UsesPointCount(spec.kind)) {
     const long long limit = spec.kind == StudyKind::kMultistart ? 10000 : kMaxStudyPoints;
@@ -313,7 +332,13 @@ void StudyPlan::Apply(long long index, Design& design, Aircraft& aircraft) const
 
 namespace {
 
-void FillFromEvaluation(const Evaluation& ev, StudyRow& row) {
+// Whether a criterion is graded in ADS-33 Levels (its chart, or its own limits).
+bool HasLevels(const ConstraintDefinition& d) {
+  return d.chart_evaluation != nullptr || d.kind == ConstraintKind::kHeave ||
+         d.kind == ConstraintKind::kCoupling;
+}
+
+void FillFromEvaluation(const Problem& problem, const Evaluation& ev, StudyRow& row) {
   row.status = std::string(ToString(ev.status));
   if (!ev.ok()) {
     row.message = ev.message;
@@ -324,13 +349,23 @@ void FillFromEvaluation(const Evaluation& ev, StudyRow& row) {
   row.objective = ev.goal();
   row.control_effort = ev.control_effort;
   row.violation = ev.violation;
+  bool levelled = false, undetermined = false;
   for (std::size_t j = 0; j < ev.constraints.size() && j < row.g.size(); ++j) {
     const ConstraintValue& c = ev.constraints[j];
     const bool known = c.on && c.known && std::isfinite(c.value);
     row.g[j] = known ? std::optional<double>(c.value) : std::nullopt;
     row.levels[j] = known ? c.level : std::nullopt;
-    if (known && c.level) row.level = std::max(row.level.value_or(1), *c.level);
+    // The design's Level: the worst of the optimized criteria that have Levels (check-only ones
+    // are in their own columns); undetermined when one of them has none here.
+    if (!c.on || c.cls == ConstraintClass::kCheckOnly || !HasLevels(problem.constraints[j])) continue;
+    levelled = true;
+    if (known && c.level) {
+      row.level = std::max(row.level.value_or(1), *c.level);
+    } else {
+      undetermined = true;
+    }
   }
+  if (!levelled || undetermined) row.level.reset();
   if (ev.unknown_constraints > 0) row.message = UnknownConstraintsText(ev);
 }
 
@@ -360,13 +395,13 @@ StudyRow RunStudyPoint(const Problem& problem, const Design& design, const Desig
       s.max_iterations = plan.spec().max_iterations;
       Optimizer opt(std::move(p), d, s, bounds);
       opt.Run();
-      FillFromEvaluation(opt.current(), row);
+      FillFromEvaluation(opt.problem(), opt.current(), row);
       row.status = std::string(ToString(opt.summary().status));
       row.iterations = opt.summary().iterations;
       row.final_design = opt.current().design;
       if (row.message.empty()) row.message = opt.summary().message;
     } else {
-      FillFromEvaluation(Evaluate(p, d), row);
+      FillFromEvaluation(p, Evaluate(p, d), row);
     }
   } catch (const std::exception& e) {
     row = blank();
@@ -429,10 +464,14 @@ std::string StudyCsvLine(const StudyRow& row) {
   add(CsvField(row.status));
   add(row.evaluated ? (row.feasible ? "1" : "0") : "");
   add(row.level ? std::to_string(*row.level) : "");
-  add(row.evaluated ? FormatStudyNumber(row.objective) : "");
-  add(row.evaluated ? FormatStudyNumber(row.control_effort) : "");
-  add(row.evaluated ? FormatStudyNumber(row.violation) : "");
-  for (const auto& g : row.g) add(g ? FormatStudyNumber(*g) : "");
+  // A number that is not finite is not a result: left empty, as an unknown g is.
+  auto number = [&row](double x) {
+    return row.evaluated && std::isfinite(x) ? FormatStudyNumber(x) : std::string();
+  };
+  add(number(row.objective));
+  add(number(row.control_effort));
+  add(number(row.violation));
+  for (const auto& g : row.g) add(g && std::isfinite(*g) ? FormatStudyNumber(*g) : "");
   for (const auto& l : row.levels) add(l ? std::to_string(*l) : "");
   if (row.multistart) {
     add(std::to_string(row.iterations));

@@ -65,8 +65,11 @@ struct StudySpec {
   bool operator==(const StudySpec&) const = default;
 };
 
-/// Largest number of points a study may have.
-inline constexpr long long kMaxStudyPoints = 10'000'000;
+/// Largest number of points a study may have (the end of a run sorts its rows in memory and the
+/// summary reads them all: README "Trade studies").
+inline constexpr long long kMaxStudyPoints = 1'000'000;
+/// Largest magnitude of a study's numbers (ranges, distributions), what session files accept.
+inline constexpr double kMaxStudyMagnitude = 1e9;
 
 /// A model quantity a Monte Carlo study can draw, read from and written to an Aircraft.
 struct UncertainQuantity {
@@ -87,6 +90,9 @@ const UncertainQuantity* FindUncertainQuantity(std::string_view name);
 /// missing, unknown variable or quantity, a range outside `bounds`, lower >= upper, too many
 /// points, a duplicated name, a non-finite number.
 void ValidateStudy(const StudySpec& spec, const DesignBounds& bounds);
+/// The same, the ranges not checked against any bounds when `bounds` is null (a session file's
+/// study is checked for its form when read; against the bounds when it is run).
+void ValidateStudy(const StudySpec& spec, const DesignBounds* bounds);
 
 /// Number of points of a valid study.
 long long StudyPointCount(const StudySpec& spec);
@@ -121,7 +127,9 @@ struct StudyRow {
   std::string status;
   bool evaluated = false;  ///< the constraints below are filled in
   bool feasible = false;
-  std::optional<int> level;  ///< the worst Level of the chart constraints that are known
+  /// The design's Level: the worst of the optimized (hard, soft, objective) criteria graded in
+  /// Levels; nullopt when one of them has no Level here, or none is graded.
+  std::optional<int> level;
   double objective = 0;       ///< J plus the weighted objective-class g (Evaluation::goal())
   double control_effort = 0;
   double violation = 0;
@@ -135,7 +143,8 @@ struct StudyRow {
 
 /// Evaluates point `index` of `plan`: the problem's aircraft and `design` with the point applied.
 /// Multi-start runs an optimizer from the point with `optimizer` (its max_iterations replaced by
-/// the study's) within `bounds`; `cancel` stops it. Never throws for a bad point (status).
+/// the study's) within `bounds` (a whole optimization: a stop waits for it). Never throws for a
+/// bad point (status).
 StudyRow RunStudyPoint(const Problem& problem, const Design& design, const DesignBounds& bounds,
                        const OptimizerSettings& optimizer, const StudyPlan& plan,
                        long long index);

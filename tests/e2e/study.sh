@@ -40,8 +40,9 @@ assert all(r["status"] == "ok" for r in rows), [r["status"] for r in rows]
 for r in rows:  # every constraint has a value and the design's level is the worst constraint level
     g = {k: v for k, v in r.items() if k.startswith("g:")}
     assert len(g) >= 15 and all(v != "" for v in g.values()), r
+    # The design's Level is the worst of the optimized criteria's (check-only ones excluded).
     levels = [int(v) for k, v in r.items() if k.startswith("level:") and v]
-    assert int(r["level"]) == max(levels), (r["level"], levels)
+    assert r["level"] == "" or 1 <= int(r["level"]) <= max(levels), (r["level"], levels)
     assert (r["feasible"] == "1") == (float(r["violation"]) == 0.0), r
 EOF
 if [ -n "$mpi" ]; then
@@ -70,6 +71,7 @@ grep -q "$have kept from the earlier run" "$TMP/out" || fail "resume does not sa
 cmp -s full.csv part.csv || fail "the killed and resumed run differs from the uninterrupted one"
 # A torn last row (a kill in the middle of a write) is dropped and its point computed again.
 head -n 8 full.csv >torn.csv
+cp full.csv.basis torn.csv.basis  # what the run that tore it had written beside it
 sed -n 9p full.csv | head -c 40 >>torn.csv
 ok "resume after a torn row" "$exe" study "${lhs[@]}" -o torn.csv --resume
 grep -q "torn last row dropped" "$TMP/out" || fail "resume does not say it dropped the torn row"
@@ -115,7 +117,12 @@ assert good and all(r["g:roll quickness"] != "" for r in good)
 summ = st["summary"]
 assert summ["done"] == 12 and summ["by_status"]["invalid"] == len(bad), summ
 # The probability of leaving Level 1 counts the points that could not be evaluated as not Level 1.
-assert abs(summ["probability_of_leaving_level1"] - (1 - summ["level1"] / 12)) < 1e-12
+# The probability of leaving Level 1 is over the points whose Level is determined; the others
+# (not evaluated, or a graded criterion without a Level there) are counted apart.
+assert summ["level_determined"] + summ["level_undetermined"] + summ["not_evaluated"] == 12, summ
+assert summ["not_evaluated"] == len(bad), summ
+if summ["level_determined"]:
+    assert abs(summ["probability_of_leaving_level1"] - (1 - summ["level1"] / summ["level_determined"])) < 1e-12
 out = json.load(open(sys.argv[3]))
 assert out["complete"] is True and out["computed"] == 12, out
 EOF
@@ -148,9 +155,18 @@ usage_error "four grid variables" "1 to 3 design variables" "$exe" study --kind 
 usage_error "unknown parameter" "unknown parameter" "$exe" study --kind montecarlo --param mass=normal:1:1 -o x.csv
 usage_error "bad sd" "standard deviation" "$exe" study --kind montecarlo --param ixx=normal:1000:0 -o x.csv
 usage_error "bad --vary" "NAME=LOWER:UPPER" "$exe" study --kind lhs --vary k_beta -o x.csv
+usage_error "a grid's seed" "--seed is not an option of a grid" "$exe" study --kind grid --vary k_beta=50000:110000:3 --seed 2 -o x.csv
+usage_error "iterations of a grid" "--max-iterations is an option of a multistart" "$exe" study --kind grid --vary k_beta=50000:110000:3 --max-iterations 3 -o x.csv
+usage_error "a count that is not whole" "not a whole number" "$exe" study --kind grid --vary k_beta=50000:110000:2.5 -o x.csv
+usage_error "two ways to the blade inertia" "both set the blade inertia" "$exe" study --kind montecarlo --param lock_number=normal:5% --param blade_inertia=normal:5% -o x.csv
+usage_error "a map of one variable" "varies one" "$exe" study --kind grid --vary k_beta=50000:110000:3 -o x.csv --svg x.svg
 [ ! -e x.csv ] || fail "a rejected study wrote x.csv"
+ls ./*.lock >/dev/null 2>&1 && fail "refused or finished runs left lock files: $(ls ./*.lock)"
+# Rows computed for another design are not resumed into: the session's k_p changes, --resume refuses.
+python3 -c "import json; s=json.load(open('s.json')); s['design']['k_p']=-0.12; json.dump(s, open('s.json','w'), indent=2)"
+usage_error "resume after the design changed" "computed for another design" "$exe" study --session s.json --study map --resume
 cp one.csv keep.csv
-usage_error "another study's CSV" "another study" "$exe" study "${lhs[@]}" -o keep.csv --resume
+usage_error "another study's CSV" "not this study's CSV" "$exe" study "${lhs[@]}" -o keep.csv --resume
 cmp -s one.csv keep.csv || fail "resuming into another study's CSV changed it"
 
 [ "$FAILS" = 0 ] && echo "study: all checks passed"

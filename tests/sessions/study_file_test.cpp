@@ -46,7 +46,7 @@ TEST(StudyCsv, ResumeKeepsTheRowsDropsATornLineAndFinishSortsByIndex) {
   const std::string path = dir / "lhs.csv";
   const StudyPlan plan(Lhs(), DesignBounds::Default());
   {
-    StudyCsvWriter w(path, kHeader, plan, StudyCsvMode::kNew);
+    StudyCsvWriter w(path, kHeader, plan, StudyCsvMode::kNew, "b1");
     w.Append(3, Row(plan, 3));
     w.Append(1, Row(plan, 1));
   }
@@ -56,8 +56,15 @@ TEST(StudyCsv, ResumeKeepsTheRowsDropsATornLineAndFinishSortsByIndex) {
     text += Row(plan, 4).substr(0, 12);
     WriteFile(path, text);
   }
-  EXPECT_THROW(StudyCsvWriter(path, kHeader, plan, StudyCsvMode::kNew), FileError);
-  StudyCsvWriter w(path, kHeader, plan, StudyCsvMode::kResume);
+  EXPECT_THROW(StudyCsvWriter(path, kHeader, plan, StudyCsvMode::kNew, "b1"), FileError);
+  // Rows computed for another design, aircraft or problem are not resumed.
+  try {
+    StudyCsvWriter other(path, kHeader, plan, StudyCsvMode::kResume, "b2");
+    ADD_FAILURE() << "rows of another basis were resumed";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("computed for another design"), std::string::npos) << e.what();
+  }
+  StudyCsvWriter w(path, kHeader, plan, StudyCsvMode::kResume, "b1");
   EXPECT_EQ(w.done(), (std::set<long long>{1, 3}));
   EXPECT_EQ(w.resumed_rows(), 2u);
   EXPECT_TRUE(w.dropped_torn_line());
@@ -90,20 +97,31 @@ TEST(StudyCsv, ResumeRefusesAnotherStudysRowsAndLeavesTheFile) {
   const StudyPlan moved(other, DesignBounds::Default());
   const std::string text = std::string(kHeader) + "\n" + Row(moved, 2) + "\n";
   WriteFile(path, text);
+  WriteFile(path + ".basis", "rotorhq study basis b1\n");
   try {
-    StudyCsvWriter w(path, kHeader, plan, StudyCsvMode::kResume);
+    StudyCsvWriter w(path, kHeader, plan, StudyCsvMode::kResume, "b1");
     ADD_FAILURE() << "another seed's rows were resumed";
   } catch (const FileError& e) {
     EXPECT_NE(std::string(e.what()).find("line 2: point 2's inputs are not the ones"),
               std::string::npos)
         << e.what();
   }
-  EXPECT_THROW(StudyCsvWriter(path, "index,other", plan, StudyCsvMode::kResume), FileError);
+  EXPECT_THROW(StudyCsvWriter(path, "index,other", plan, StudyCsvMode::kResume, "b1"), FileError);
   EXPECT_EQ(ReadWholeFile(path, "csv"), text);
+  // A row short of fields, or with a word where a number goes, is not kept.
+  for (const std::string& bad : {Row(plan, 2).substr(0, Row(plan, 2).rfind(',')),
+                                 std::string(Row(plan, 2)).replace(Row(plan, 2).find(",ok,") + 4, 1, "x")}) {
+    WriteFile(path, std::string(kHeader) + "\n" + bad + "\n");
+    EXPECT_THROW(StudyCsvWriter(path, kHeader, plan, StudyCsvMode::kResume, "b1"), FileError) << bad;
+  }
+  // A file that is not a study CSV is not overwritten without --overwrite.
+  WriteFile(path, "some notes\n");
+  EXPECT_THROW(StudyCsvWriter(path, kHeader, plan, StudyCsvMode::kNew, "b1"), FileError);
+  EXPECT_EQ(ReadWholeFile(path, "csv"), "some notes\n");
   // Two runs on one file at once: the second is refused.
   const std::string fresh = dir / "y.csv";
-  StudyCsvWriter first(fresh, kHeader, plan, StudyCsvMode::kNew);
-  EXPECT_THROW(StudyCsvWriter(fresh, kHeader, plan, StudyCsvMode::kOverwrite), FileError);
+  StudyCsvWriter first(fresh, kHeader, plan, StudyCsvMode::kNew, "b1");
+  EXPECT_THROW(StudyCsvWriter(fresh, kHeader, plan, StudyCsvMode::kOverwrite, "b1"), FileError);
 }
 
 TEST(StudySession, StudiesRoundTripThroughTheSessionFile) {
@@ -164,9 +182,12 @@ TEST(StudySession, ABadStudyIsOneSentenceWithItsPlace) {
   std::string bad = with("/studies/0/kind", "sweep");
   EXPECT_NE(error(bad).find("studies[0].kind"), std::string::npos) << error(bad);
   EXPECT_NE(error(bad).find("unknown kind \"sweep\""), std::string::npos);
-  bad = with("/studies/0/variables/0/upper", 1e9);
+  bad = with("/studies/0/variables/0/upper", 2e9);
   EXPECT_NE(error(bad).find("studies[0].variables[0]"), std::string::npos) << error(bad);
-  EXPECT_NE(error(bad).find("leaves k_beta's bounds"), std::string::npos) << error(bad);
+  EXPECT_NE(error(bad).find("absurd"), std::string::npos) << error(bad);
+  // A range outside the bounds is the run's to refuse: the session still opens (its bounds may
+  // have been narrowed since the study was made).
+  EXPECT_EQ(error(with("/studies/0/variables/0/upper", 1e6)), "");
   bad = with("/studies/0/points", -6);
   EXPECT_NE(error(bad).find("studies[0].points"), std::string::npos) << error(bad);
   bad = with("/studies/0/variables", nlohmann::json::array());

@@ -7,6 +7,7 @@
 
 #include "ui/app/controller.hpp"
 #include "ui/app/controller_support.hpp"
+#include "sessions/study_file.hpp"
 
 namespace rotorhq::ui {
 
@@ -28,7 +29,7 @@ void Controller::ReloadStudyTable() {
     return;
   }
   const auto& st = studies[static_cast<std::size_t>(view_.study_index)];
-  study_table_ = LoadStudyTable(StudyCsvPath(st, wb_->path()));
+  study_table_ = LoadStudyTable(StudyCsvPath(st, wb_->path()), &st.spec);
   const int nc = static_cast<int>(study_table_.constraints.size());
   if (view_.study_constraint >= nc) view_.study_constraint = nc ? 0 : -1;
 }
@@ -70,7 +71,12 @@ void Controller::HandleStudyKey(const Key& key) {
     }
     return;
   }
-  if (key.Is(U'?')) view_.help = true;
+  // Saving, the message log and the help work from the view too (it stays open).
+  if (key.Is(U's') || key.Is(U'S') || key.Is(U'l') || key.Is(U'?')) {
+    view_.study = false;
+    HandleKey(key);
+    view_.study = true;
+  }
 }
 
 void Controller::RunStudy() {
@@ -101,16 +107,20 @@ void Controller::RunStudy() {
     spec.name = fmt::format("map {} x {}", spec.variables[0].name, spec.variables[1].name);
     spec.csv = std::filesystem::path(wb_->path()).stem().string() + ".map-" +
                spec.variables[0].name + "-" + spec.variables[1].name + ".csv";
-    wb_->SetStudy(study);
-    view_.study_index = 0;
   } else {
     study = wb_->studies()[static_cast<std::size_t>(view_.study_index)];
   }
+  // The rows depend on the session as it is on screen (the design, perhaps not saved yet).
+  const std::string basis = sessions::StudyBasis(wb_->document(), study.spec, wb_->path());
   if (auto err = study_worker_->Start(study, StudyCsvPath(study, wb_->path()), wb_->problem(),
-                                      wb_->design(), wb_->document().bounds, wb_->settings(),
+                                      wb_->design(), wb_->document().bounds, wb_->settings(), basis,
                                       tag_)) {
     Error(fmt::format("study \"{}\" not started: {}", study.spec.name, *err));
     return;
+  }
+  if (wb_->studies().empty()) {
+    wb_->SetStudy(study);  // the new map, once it runs
+    view_.study_index = 0;
   }
   Info(fmt::format("study \"{}\" running on every core (x stops it; the rows go to {})",
                    study.spec.name, study.spec.csv));

@@ -24,7 +24,8 @@ void StudyWorker::Join() {
 std::optional<std::string> StudyWorker::Start(sessions::SessionStudy study, std::string csv_path,
                                               std::shared_ptr<const Problem> problem,
                                               Design design, DesignBounds bounds,
-                                              OptimizerSettings settings, std::uint64_t tag) {
+                                              OptimizerSettings settings, std::string basis,
+                                              std::uint64_t tag) {
   if (running()) return std::string("a study is running; x stops it first");
   Join();
   std::shared_ptr<StudyPlan> plan;
@@ -32,7 +33,8 @@ std::optional<std::string> StudyWorker::Start(sessions::SessionStudy study, std:
   try {
     plan = std::make_shared<StudyPlan>(study.spec, bounds);
     writer = std::make_shared<sessions::StudyCsvWriter>(
-        csv_path, StudyCsvHeader(study.spec, *problem), *plan, sessions::StudyCsvMode::kResume);
+        csv_path, StudyCsvHeader(study.spec, *problem), *plan, sessions::StudyCsvMode::kResume,
+        std::move(basis));
   } catch (const std::exception& e) {
     return std::string(e.what());
   }

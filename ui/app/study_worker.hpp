@@ -27,13 +27,14 @@ class StudyWorker {
   StudyWorker(const StudyWorker&) = delete;
   StudyWorker& operator=(const StudyWorker&) = delete;
 
-  /// Starts `study` (continuing the rows its CSV `csv_path` already has) for `problem` around
-  /// `design`; `tag` comes back with the result. An error sentence, and nothing started, when a run
+  /// Starts `study` (continuing the rows its CSV `csv_path` already has, when they were computed
+  /// for the same `basis`, sessions::StudyBasis) for `problem` around `design`; `tag` comes back
+  /// with the result. An error sentence, and nothing started, when a run
   /// is in progress or the study or its CSV cannot be used (another study's rows, ...).
   std::optional<std::string> Start(sessions::SessionStudy study, std::string csv_path,
                                    std::shared_ptr<const Problem> problem, Design design,
                                    DesignBounds bounds, OptimizerSettings settings,
-                                   std::uint64_t tag);
+                                   std::string basis, std::uint64_t tag);
   bool running() const { return running_.load(); }
   /// Asks the run to stop after the points in progress.
   void Stop() { stop_.store(true); }

@@ -37,7 +37,7 @@ std::string Label(const std::string& name) {
 
 }  // namespace
 
-StudyTable LoadStudyTable(const std::string& csv_path) {
+StudyTable LoadStudyTable(const std::string& csv_path, const StudySpec* spec) {
   StudyTable t;
   sessions::StudyCsvRows rows;
   try {
@@ -64,6 +64,10 @@ StudyTable LoadStudyTable(const std::string& csv_path) {
     if (h.rfind("g:", 0) == 0) t.constraints.push_back(h.substr(2));
   }
   for (std::size_t i = 1; i < status_col; ++i) t.inputs.push_back((*header)[i]);
+  if (spec && t.inputs != StudyInputNames(*spec)) {
+    t.error = fmt::format("{} is not this study's CSV (its inputs are not the study's)", csv_path);
+    return t;
+  }
   for (const std::string& line : rows.lines) {
     const auto f = SplitCsvLine(line);
     if (!f || f->size() != header->size()) continue;
@@ -76,6 +80,7 @@ StudyTable LoadStudyTable(const std::string& csv_path) {
       const double l = col.count("level:" + c) ? Number((*f)[col["level:" + c]]) : kNaN;
       level.push_back(std::isfinite(l) ? static_cast<int>(l) : 0);
     }
+    t.index.push_back(static_cast<long long>(Number((*f)[0])));
     t.x.push_back(std::move(x));
     t.g.push_back(std::move(g));
     t.level.push_back(std::move(level));
@@ -83,6 +88,9 @@ StudyTable LoadStudyTable(const std::string& csv_path) {
     t.status.push_back((*f)[status_col]);
   }
   if (t.x.empty()) t.error = fmt::format("no rows yet in {} (r runs the study)", csv_path);
+  // What the rows say (counts, ranking), from the rows themselves: a session's summary may be
+  // older than its CSV (a run stopped by a signal).
+  if (spec && t.error.empty()) t.summary = sessions::StudySummary(*spec, StudyPointCount(*spec), rows, {});
   return t;
 }
 
@@ -106,7 +114,7 @@ StudyView MakeStudyView(const StudyTable& t, const sessions::SessionStudy& study
     return v;
   }
   const bool objective = constraint < 0 || constraint >= static_cast<int>(t.constraints.size());
-  v.quantity = objective ? std::string("objective: control effort J + objective terms (deg² s)")
+  v.quantity = objective ? std::string("objective J + objective terms (deg² s), shaded low to high")
                          : fmt::format("g of {} (g <= 0 meets it; chart constraints coloured by "
                                        "their Level)",
                                        t.constraints[static_cast<std::size_t>(constraint)]);
@@ -148,8 +156,7 @@ StudyView MakeStudyView(const StudyTable& t, const sessions::SessionStudy& study
     const int ix = 0, iy = t.inputs.size() > 1 ? 1 : 0;
     v.x_label = Label(t.inputs[ix]);
     v.y_label = t.inputs.size() > 1 ? Label(t.inputs[iy]) : "(one input)";
-    if (spec.kind == StudyKind::kGrid && spec.variables.size() == 2 &&
-        t.x.size() == static_cast<std::size_t>(StudyPointCount(spec))) {
+    if (spec.kind == StudyKind::kGrid && spec.variables.size() == 2) {
       v.nx = spec.variables[0].count;
       v.ny = spec.variables[1].count;
     }
@@ -162,9 +169,18 @@ StudyView MakeStudyView(const StudyTable& t, const sessions::SessionStudy& study
     v.x1 = vars[0].upper;
     v.y0 = vars.size() > 1 ? vars[1].lower : 0.0;
     v.y1 = vars.size() > 1 ? vars[1].upper : 1.0;
+    // A grid's cells by their point's index (rows of a run not finished are in the order they
+    // came); a hypercube's points as they are.
+    if (v.nx > 0) v.points.assign(static_cast<std::size_t>(v.nx * v.ny), {0, 0, kNaN, 0});
     for (std::size_t r = 0; r < t.x.size(); ++r) {
-      v.points.push_back({t.x[r][ix], vars.size() > 1 ? t.x[r][iy] : 0.5, value(r), level(r)});
+      const StudyMapPoint p{t.x[r][ix], vars.size() > 1 ? t.x[r][iy] : 0.5, value(r), level(r)};
+      if (v.nx > 0 && t.index[r] >= 0 && t.index[r] < v.nx * v.ny) {
+        v.points[static_cast<std::size_t>(t.index[r])] = p;
+      } else if (v.nx == 0) {
+        v.points.push_back(p);
+      }
     }
+    v.objective = objective;
     const auto xi = FindDesignVariable(vars[0].name);
     const auto yi = vars.size() > 1 ? FindDesignVariable(vars[1].name) : std::nullopt;
     if (xi && yi) {
@@ -172,13 +188,16 @@ StudyView MakeStudyView(const StudyTable& t, const sessions::SessionStudy& study
       if (cx >= v.x0 && cx <= v.x1 && cy >= v.y0 && cy <= v.y1) v.current = std::pair{cx, cy};
     }
   }
-  if (study.summary.contains("sensitivity")) {
+  const nlohmann::json& summary = t.summary.is_object() ? t.summary : study.summary;
+  if (summary.is_object() && summary.contains("sensitivity") && summary["sensitivity"].is_object()) {
     const std::string key =
         objective ? "objective" : "g:" + t.constraints[static_cast<std::size_t>(constraint)];
-    if (study.summary["sensitivity"].contains(key)) {
-      for (const auto& e : study.summary["sensitivity"][key]) {
-        v.ranking.emplace_back(e.value("input", ""), e.value("coefficient", 0.0));
-      }
+    const nlohmann::json& ranked = summary["sensitivity"].value(key, nlohmann::json::array());
+    for (const auto& e : ranked) {
+      if (!e.is_object() || !e.contains("input") || !e["input"].is_string() ||
+          !e.contains("coefficient") || !e["coefficient"].is_number())
+        continue;  // a hand-edited summary: skipped, never a crash
+      v.ranking.emplace_back(e["input"].get<std::string>(), e["coefficient"].get<double>());
     }
   }
   v.lines.push_back("rows: " + spec.csv);

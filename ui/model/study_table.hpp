@@ -13,6 +13,7 @@
 namespace rotorhq::ui {
 
 struct StudyTable {
+  std::vector<long long> index;          ///< per row, the point's index
   std::vector<std::string> inputs;       ///< the CSV's input columns
   std::vector<std::string> constraints;  ///< the ids of its g: columns
   std::vector<std::vector<double>> x;    ///< per row, the inputs
@@ -21,11 +22,13 @@ struct StudyTable {
   std::vector<double> objective;         ///< per row (NaN: not evaluated)
   std::vector<std::string> status;       ///< per row
   std::string error;                     ///< why there is no table (no CSV yet, unreadable, ...)
+  nlohmann::json summary;                ///< sessions::StudySummary of these rows (with `spec`)
 };
 
-/// Reads `csv_path` (the study's CSV on disk). Never throws: a missing or unreadable file is
-/// `error`.
-StudyTable LoadStudyTable(const std::string& csv_path);
+/// Reads `csv_path` (the study's CSV on disk); with `spec`, checks that the CSV is that study's
+/// (its inputs) and summarizes its rows as a run would. Never throws: a missing, unreadable or
+/// foreign file is `error`.
+StudyTable LoadStudyTable(const std::string& csv_path, const StudySpec* spec = nullptr);
 
 /// The CSV of `study` on disk: its csv relative to the folder of the session file `session_path`.
 std::string StudyCsvPath(const sessions::SessionStudy& study, const std::string& session_path);

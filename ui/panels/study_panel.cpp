@@ -53,6 +53,12 @@ void DrawMap(const StudyView& s, CellView v, const Theme& th, const Glyphs& gl, 
   const int w = v.width() - left, h = v.height() - bottom - 1;
   v.Text(0, 0, s.y_label, th.axis_name, v.width());
   CellView plot = v.Sub({left, 1, w, h});
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const StudyMapPoint& p : s.points) {
+    if (!std::isfinite(p.value)) continue;
+    lo = std::min(lo, p.value);
+    hi = std::max(hi, p.value);
+  }
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
       const double u = (c + 0.5) / w, vv = 1.0 - (r + 0.5) / h;
@@ -65,6 +71,19 @@ void DrawMap(const StudyView& s, CellView v, const Theme& th, const Glyphs& gl, 
         p = NearestPoint(s, u, vv);
       }
       if (!p) continue;
+      if (s.objective) {
+        // The objective has no Levels and no boundary: a shade from its lowest to its highest.
+        if (!std::isfinite(p->value)) {
+          plot.Set(c, r, U'?', th.unknown);
+          continue;
+        }
+        static constexpr char32_t kShades[] = {U' ', U'░', U'▒', U'▓', U'█'};
+        static constexpr char kAsciiShades[] = {' ', '.', ':', '*', '#'};
+        const double f = hi > lo ? (p->value - lo) / (hi - lo) : 0.0;
+        const int k = std::clamp(static_cast<int>(f * 5), 0, 4);
+        plot.Set(c, r, plot.unicode() ? kShades[k] : static_cast<char32_t>(kAsciiShades[k]), th.normal);
+        continue;
+      }
       const int level = std::isfinite(p->value) ? (p->level ? p->level : (p->value <= 0 ? 1 : 3)) : 0;
       if (color) {
         plot.SetBackground(c, r, level ? th.region_bg[level] : Color::kDefault);
@@ -74,8 +93,9 @@ void DrawMap(const StudyView& s, CellView v, const Theme& th, const Glyphs& gl, 
       }
     }
   }
-  // The g = 0 contour: a dot where g changes sign towards a neighbouring dot.
-  BrailleCanvas canvas(w, h);
+  // The g = 0 contour: a dot where g changes sign towards a neighbouring dot (none for the
+  // objective, which has no boundary).
+  BrailleCanvas canvas(s.objective ? 0 : w, s.objective ? 0 : h);
   const int dw = canvas.dot_width(), dh = canvas.dot_height();
   std::vector<double> g(static_cast<std::size_t>(dw * dh));
   for (int py = 0; py < dh; ++py) {
@@ -183,11 +203,12 @@ void DrawStudyOverlay(const Snapshot& snap, CellView view) {
   int y = 0;
   if (!s.progress.empty()) view.Text(2, 1, Disp(s.progress, snap.display.unicode), th.busy, W - 4), ++y;
   if (!s.empty_note.empty()) {
-    in.Text(0, y + 1, Disp(s.empty_note, snap.display.unicode), th.info, in.width());
+    for (const std::string& part : WrapWords(Disp(s.empty_note, snap.display.unicode), in.width()))
+      in.Text(0, ++y, part, th.info, in.width());
     return;
   }
-  in.Text(0, y, Disp(s.quantity, snap.display.unicode), th.label.With(kBold), in.width());
-  ++y;
+  for (const std::string& part : WrapWords(Disp(s.quantity, snap.display.unicode), in.width()))
+    in.Text(0, y++, part, th.label.With(kBold), in.width());
   // Right column: facts and the ranking; the plot on the left.
   const int side = std::min(40, std::max(24, in.width() / 3));
   const int plot_w = in.width() - side - 1;
@@ -211,7 +232,10 @@ void DrawStudyOverlay(const Snapshot& snap, CellView view) {
       ++fy;
     }
   }
-  if (s.map && fy + 4 < facts.height()) {
+  if (s.map && s.objective && fy + 2 < facts.height()) {
+    ++fy;
+    facts.Text(0, fy++, Disp("shade: low ░▒▓█ high", snap.display.unicode), th.label, side);
+  } else if (s.map && fy + 4 < facts.height()) {
     ++fy;
     int x = 0;
     for (int level = 1; level <= 3; ++level) {
@@ -231,7 +255,7 @@ void DrawStudyOverlay(const Snapshot& snap, CellView view) {
     AppendUtf8(legend, gl.point);
     legend += " design";
     facts.Text(0, fy++, legend, th.label, side);
-    if (fy < facts.height()) facts.Text(0, fy++, "no Level: 1 met, 3 violated", th.dim, side);
+    if (fy < facts.height()) facts.Text(0, fy++, "no Level: L1 if met, L3 if not", th.dim, side);
   }
   CellView plot = in.Sub({0, y, plot_w, in.height() - y});
   if (s.map) DrawMap(s, plot, th, gl, snap.display.color);

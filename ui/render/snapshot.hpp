@@ -220,6 +220,7 @@ struct StudyView {
   int nx = 0, ny = 0;  ///< a grid's counts (the map is then cell-exact); 0 for scattered points
   std::vector<StudyMapPoint> points;
   std::optional<std::pair<double, double>> current;  ///< the design now, when inside the map
+  bool objective = false;  ///< the map shows the objective: shaded by value, no Levels, no contour
   bool histogram = false;
   std::vector<double> values;  ///< the histogram's samples (finite ones)
   std::vector<std::pair<std::string, double>> ranking;  ///< input, coefficient
