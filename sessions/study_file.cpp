@@ -355,6 +355,43 @@ nlohmann::json Sensitivity(const std::vector<std::string>& inputs, const Eigen::
   return out;
 }
 
+// The 95 % Wilson score interval of a proportion k / n (n > 0): what n draws say of a probability.
+nlohmann::json Wilson(int k, int n) {
+  const double z = 1.959963984540054, p = static_cast<double>(k) / n, z2 = z * z / n;
+  const double centre = (p + z2 / 2) / (1 + z2);
+  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / (1 + z2);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+// A Monte Carlo column's distribution: mean, standard deviation, the 5th, 50th and 95th percentiles
+// (linear between order statistics), and the 95 % interval of its violated fraction.
+void AddDistribution(nlohmann::json& e, const std::vector<std::optional<double>>& values,
+                     int violated, int known) {
+  std::vector<double> v;
+  for (const auto& x : values) {
+    if (x) v.push_back(*x);
+  }
+  if (v.empty()) return;
+  std::sort(v.begin(), v.end());
+  double mean = 0;
+  for (double x : v) mean += x;
+  mean /= static_cast<double>(v.size());
+  double var = 0;
+  for (double x : v) var += (x - mean) * (x - mean);
+  const double sd = v.size() > 1 ? std::sqrt(var / static_cast<double>(v.size() - 1)) : 0.0;
+  auto percentile = [&v](double q) {
+    const double at = q * static_cast<double>(v.size() - 1);
+    const auto i = static_cast<std::size_t>(at);
+    return i + 1 < v.size() ? v[i] + (at - static_cast<double>(i)) * (v[i + 1] - v[i]) : v.back();
+  };
+  e["mean"] = mean;
+  e["sd"] = sd;
+  e["p05"] = percentile(0.05);
+  e["p50"] = percentile(0.50);
+  e["p95"] = percentile(0.95);
+  e["violated_ci95"] = Wilson(violated, known);
+}
+
 }  // namespace
 
 nlohmann::json StudySummary(const StudySpec& spec, long long planned, const StudyCsvRows& rows,
@@ -457,6 +494,7 @@ nlohmann::json StudySummary(const StudySpec& spec, long long planned, const Stud
       e["min_g"] = lo;
       e["max_g"] = hi;
       e["violated_fraction"] = static_cast<double>(outside) / known;
+      if (spec.kind == StudyKind::kMonteCarlo) AddDistribution(e, g, outside, known);
     }
     // Over the rows where the criterion has a Level (none for stability margins, attitude holds).
     if (graded) e["beyond_level1_fraction"] = static_cast<double>(leaves) / graded;
@@ -464,6 +502,19 @@ nlohmann::json StudySummary(const StudySpec& spec, long long planned, const Stud
     if (rank) sens["g:" + c] = Sensitivity(inputs, x, g);
   }
   s["constraints"] = cj;
+  if (spec.kind == StudyKind::kMonteCarlo) {
+    int n = 0;
+    for (const auto& v : objective) n += v.has_value();
+    if (n) {
+      nlohmann::json oj = nlohmann::json::object();
+      AddDistribution(oj, objective, 0, n);
+      oj.erase("violated_ci95");
+      s["objective_distribution"] = oj;
+    }
+    if (determined > 0) {
+      s["probability_of_leaving_level1_ci95"] = Wilson(determined - level1, determined);
+    }
+  }
   if (rank) s["sensitivity"] = sens;
   s["csv"] = info.csv_path;
   s["wall_s"] = info.wall_s;

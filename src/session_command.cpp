@@ -1,5 +1,6 @@
 // rotorhq session new | show | validate | upgrade --session FILE
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <sys/stat.h>
 
 #include <memory>
@@ -129,6 +130,16 @@ void PrintSummary(const std::string& path, const sessions::LoadedSession& loaded
     fmt::print("  last: k = {}, {}, objective {:g}, control effort {:g} deg^2 s, {}\n", r.k, r.kind,
                r.objective, r.control_effort,
                r.feasible ? "feasible" : fmt::format("max violation {:g}", r.max_violation));
+  }
+  fmt::print("Studies: {}\n", s.studies.empty() ? std::string("none") : Count(s.studies.size(), "study", "studies"));
+  for (const auto& st : s.studies) {
+    const auto& sum = st.summary;
+    const std::string done =
+        sum.contains("done") ? fmt::format("{} of {} points in its last run", sum["done"].dump(),
+                                           StudyPointCount(st.spec))
+                             : fmt::format("{} points, not run yet", StudyPointCount(st.spec));
+    fmt::print("  \"{}\": {} {}, {}; rows in {}\n", st.spec.name, ToString(st.spec.kind),
+               fmt::join(StudyInputNames(st.spec), " x "), done, st.spec.csv);
   }
   fmt::print("Notes: {}\n", s.notes.empty() ? "(none)" : s.notes);
 }

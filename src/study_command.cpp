@@ -546,8 +546,12 @@ int RunStudy(const StudyOptions& o) {
     fmt::print("  {} of {} points in the CSV: {} feasible, {} at Level 1{}\n", rows.lines.size(),
                plan->size(), summary.value("feasible", 0), summary.value("level1", 0),
                summary.contains("probability_of_leaving_level1")
-                   ? fmt::format("; probability of leaving Level 1 {:.3f}",
-                                 summary["probability_of_leaving_level1"].get<double>())
+                   ? fmt::format("; probability of leaving Level 1 {:.3f} (95 %: {:.3f}-{:.3f}, over "
+                                 "the {} points whose Level is known)",
+                                 summary["probability_of_leaving_level1"].get<double>(),
+                                 summary["probability_of_leaving_level1_ci95"][0].get<double>(),
+                                 summary["probability_of_leaving_level1_ci95"][1].get<double>(),
+                                 summary["level_determined"].get<int>())
                    : "");
     for (const auto& [status, n] : summary["by_status"].items()) {
       if (status != "ok") fmt::print("  {} point(s) with status \"{}\"\n", n.get<int>(), status);

@@ -129,6 +129,9 @@ EOF
 ok "a grid in the same session" "$exe" study --session s.json --name map "${grid[@]}" --quiet
 python3 -c "import json,sys; s=json.load(open('s.json')); assert [x['name'] for x in s['studies']] == ['robust','map'], s['studies']; assert 'points' not in s['studies'][1]" ||
   fail "the session does not keep both studies"
+ok "session show lists the studies" "$exe" session show --session s.json
+grep -q 'Studies: 2 studies' "$TMP/out" && grep -q '"map": grid k_beta x k_zeta, 9 of 9 points' "$TMP/out" ||
+  fail "session show does not list the studies: $(grep -A3 Studies "$TMP/out")"
 ok "the session's study again" "$exe" study --session s.json --study robust --overwrite --quiet
 usage_error "unknown study" 'no study "nope"' "$exe" study --session s.json --study nope
 usage_error "same name, another study" "another description" "$exe" study --session s.json --name robust --kind lhs --vary k_beta=50000:110000 --points 3

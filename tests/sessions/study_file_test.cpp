@@ -124,6 +124,42 @@ TEST(StudyCsv, ResumeRefusesAnotherStudysRowsAndLeavesTheFile) {
   EXPECT_THROW(StudyCsvWriter(fresh, kHeader, plan, StudyCsvMode::kOverwrite, "b1"), FileError);
 }
 
+TEST(StudyCsv, MonteCarloSummaryHasTheDistributionAndAnIntervalOnTheProbability) {
+  StudySpec mc;
+  mc.name = "mc";
+  mc.kind = StudyKind::kMonteCarlo;
+  mc.csv = "mc.csv";
+  mc.points = 20;
+  mc.parameters = {{"ixx", Distribution::kNormal, 1433, 143}};
+  const StudyPlan plan(mc, DesignBounds::Default());
+  StudyCsvRows rows;
+  rows.header = "index,ixx,status,feasible,level,objective,control_effort_deg2_s,violation,g:c,level:c,message";
+  for (long long i = 0; i < 20; ++i) {
+    StudyRow r;
+    r.index = i;
+    r.inputs = plan.Inputs(i);
+    r.status = "ok";
+    r.evaluated = true;
+    r.feasible = true;
+    r.level = 1;
+    r.objective = 10.0 + static_cast<double>(i);
+    r.g = {-1.0 + 0.05 * static_cast<double>(i)};  // -1 ... -0.05: never violated
+    r.levels = {1};
+    rows.lines.push_back(StudyCsvLine(r));
+  }
+  const nlohmann::json s = StudySummary(mc, 20, rows, {});
+  const nlohmann::json& c = s["constraints"]["c"];
+  EXPECT_NEAR(c["mean"].get<double>(), -0.525, 1e-12);
+  EXPECT_NEAR(c["p50"].get<double>(), -0.525, 1e-12);
+  EXPECT_NEAR(c["p05"].get<double>(), -1.0 + 0.05 * 0.95, 1e-12);  // 5 % of 19 steps
+  // No violation in 20 draws: Wilson's 95 % upper end is z^2 / (n + z^2) = 0.1611, not 0.
+  EXPECT_EQ(c["violated_ci95"][0].get<double>(), 0.0);
+  EXPECT_NEAR(c["violated_ci95"][1].get<double>(), 3.8414588 / (20 + 3.8414588), 1e-6);
+  EXPECT_EQ(s["probability_of_leaving_level1"].get<double>(), 0.0);
+  EXPECT_NEAR(s["probability_of_leaving_level1_ci95"][1].get<double>(), 0.1611, 1e-4);
+  EXPECT_NEAR(s["objective_distribution"]["mean"].get<double>(), 19.5, 1e-12);
+}
+
 TEST(StudySession, StudiesRoundTripThroughTheSessionFile) {
   Session s = MakePreset("bo105-hover");
   SessionStudy grid;

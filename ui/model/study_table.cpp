@@ -146,11 +146,26 @@ StudyView MakeStudyView(const StudyTable& t, const sessions::SessionStudy& study
     for (std::size_t r = 0; r < t.x.size(); ++r) {
       if (std::isfinite(value(r))) v.values.push_back(value(r));
     }
-    if (!objective) {
-      v.lines.push_back(fmt::format("P(violated) = {:.3f}, P(beyond Level 1) = {:.3f}",
-                                    violated / n, beyond / n));
-      v.lines.push_back("(points that could not be evaluated count as violated in neither)");
+    // The run's own statistics of this constraint (over the points where it is known / graded).
+    const std::string id = objective ? "" : t.constraints[static_cast<std::size_t>(constraint)];
+    const nlohmann::json* c = nullptr;
+    if (!objective && t.summary.is_object() && t.summary.contains("constraints") &&
+        t.summary["constraints"].contains(id))
+      c = &t.summary["constraints"][id];
+    if (c && c->contains("violated_fraction")) {
+      std::string ci;
+      if (c->contains("violated_ci95") && (*c)["violated_ci95"].size() == 2)
+        ci = fmt::format(" (95 %: {:.3f}-{:.3f})", (*c)["violated_ci95"][0].get<double>(),
+                         (*c)["violated_ci95"][1].get<double>());
+      v.lines.push_back(fmt::format("P(violated) = {:.3f}{} over {} known", (*c)["violated_fraction"].get<double>(),
+                                    ci, (*c).value("known", 0)));
     }
+    if (c && c->contains("beyond_level1_fraction"))
+      v.lines.push_back(fmt::format("P(beyond Level 1) = {:.3f}", (*c)["beyond_level1_fraction"].get<double>()));
+    if (c && c->contains("mean"))
+      v.lines.push_back(fmt::format("g: mean {:.4g}, sd {:.3g}, 5-95 % {:.4g} to {:.4g}",
+                                    (*c)["mean"].get<double>(), (*c)["sd"].get<double>(),
+                                    (*c)["p05"].get<double>(), (*c)["p95"].get<double>()));
   } else if (!t.inputs.empty()) {
     v.map = true;
     const int ix = 0, iy = t.inputs.size() > 1 ? 1 : 0;
