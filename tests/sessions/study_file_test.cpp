@@ -125,12 +125,12 @@ TEST(StudyCsv, ResumeRefusesAnotherStudysRowsAndLeavesTheFile) {
 }
 
 TEST(StudyCsv, MonteCarloSummaryHasTheDistributionAndAnIntervalOnTheProbability) {
-  StudySpec mc;
-  mc.name = "mc";
-  mc.kind = StudyKind::kMonteCarlo;
-  mc.csv = "mc.csv";
-  mc.points = 20;
-  mc.parameters = {{"ixx", Distribution::kNormal, 1433, 143}};
+  const StudySpec mc{.name = "mc",
+                     .kind = StudyKind::kMonteCarlo,
+                     .variables = {},
+                     .parameters = {{"ixx", Distribution::kNormal, 1433, 143}},
+                     .points = 20,
+                     .csv = "mc.csv"};
   const StudyPlan plan(mc, DesignBounds::Default());
   StudyCsvRows rows;
   rows.header = "index,ixx,status,feasible,level,objective,control_effort_deg2_s,violation,g:c,level:c,message";
