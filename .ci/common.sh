@@ -32,6 +32,8 @@ libopenmpi-dev      build  rotorhq study under mpirun (MPI, optional at configur
 openmpi-bin         test   mpirun for tests/e2e/study.sh (the oversubscribed MPI runs)
 tmux                test   tests/e2e/tui_tmux.sh drives the workbench in tmux
 python3             test   the end-to-end checks edit and check JSON and CSV with it
+chromium            test   tests/e2e/report.sh renders the HTML report headless (screenshots, PDF, layout)
+fonts-dejavu-core   test   the font the report names, so its screenshots look as in the README
 clang               fuzz
 libclang-rt-14-dev  fuzz   libFuzzer and the sanitizer runtimes for clang
 libomp-14-dev       fuzz   LLVM OpenMP: Debian SUNDIALSConfig.cmake requires OpenMP, with clang too

@@ -42,11 +42,16 @@ void RegisterTuiCommand(CLI::App& app, Runner& selected);        // tui [FILE]: 
 void RegisterReproduceCommand(CLI::App& app, Runner& selected);  // reproduce table1|fig2|...|all
 void RegisterSessionCommands(CLI::App& app, Runner& selected);   // session new|show|validate|...
 void RegisterStudyCommand(CLI::App& app, Runner& selected);      // study: grid, lhs, montecarlo, ...
+void RegisterReportCommand(CLI::App& app, Runner& selected);     // report: the HTML design review
 
 /// The --gradients / --method and --fit-weighting values, or a UsageError naming the choices
 /// (gradient_command.cpp).
 GradientMethod ParseMethodOrThrow(const std::string& text);
 FitWeighting ParseFitWeightingOrThrow(const std::string& text);
+
+/// The workbench on `session_path` with every service, the HTML report (H) included
+/// (report_command.cpp).
+int RunFullWorkbench(const std::string& session_path);
 
 /// What `rotorhq` does without a command: the default case's trim, modes and a roll-step summary.
 int RunDefaultSummary();

@@ -9,7 +9,6 @@
 #include <string>
 
 #include "src/cli_common.hpp"
-#include "ui/app/app.hpp"
 
 int main(int argc, char** argv) {
   using namespace rotorhq::cli;
@@ -30,6 +29,7 @@ int main(int argc, char** argv) {
   RegisterTuiCommand(app, selected);
   RegisterSessionCommands(app, selected);
   RegisterStudyCommand(app, selected);
+  RegisterReportCommand(app, selected);
 
   try {
     app.parse(argc, argv);
@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   // Without a command: the workbench on a terminal, the text summary otherwise (pipes, scripts).
   if (!selected) {
     selected = [] {
-      if (isatty(STDIN_FILENO) && isatty(STDOUT_FILENO)) return rotorhq::ui::RunWorkbench("");
+      if (isatty(STDIN_FILENO) && isatty(STDOUT_FILENO)) return RunFullWorkbench("");
       return RunDefaultSummary();
     };
   }

@@ -12,6 +12,7 @@
 #include "core/analysis/modes.hpp"
 #include "core/analysis/trim.hpp"
 #include "core/design/design.hpp"
+#include "core/design/problem.hpp"
 #include "core/model/units.hpp"
 #include "core/optimize/settings.hpp"
 
@@ -31,6 +32,9 @@ Json RotorGroupsToJson(const ModeSet& modes);
 Json DesignToJson(const Design& d);
 /// The value of constraint `id` in a history record, if the record holds it.
 std::optional<double> RecordConstraint(const IterationRecord& r, std::string_view id);
+
+/// The whole evaluation as `eval --json` prints it (eval_command.cpp).
+Json EvaluationToJson(const Problem& p, const Evaluation& ev);
 
 /// Writes `text` to `path` atomically (temporary file in the same folder, fsync, rename). Refuses
 /// to replace an existing file unless `overwrite` (throws UsageError with one sentence).

@@ -17,11 +17,10 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Categories of a point: 0 no value, 1-3 its constraint's ADS-33 Level, 4 and 5 met and violated
 // where the constraint has no Level there (stability margins, or a point off the chart).
 constexpr int kCategories = 6;
-const char* const kLevelFill[kCategories] = {"#bdbdbd", "#66bb6a", "#ffca28", "#ef5350",
-                                             "#a5d6a7", "#b39ddb"};
-const char* const kLevelName[kCategories] = {"no value",          "Level 1",
-                                             "Level 2",           "Level 3",
-                                             "g <= 0 (no Level)", "g > 0 (no Level)"};
+const char* const kLevelFill[kCategories] = {"#bdbdbd", "#66bb6a", "#ffca28",
+                                             "#ef5350", "#a5d6a7", "#b39ddb"};
+const char* const kLevelName[kCategories] = {"no value", "Level 1",           "Level 2",
+                                             "Level 3",  "g <= 0 (no Level)", "g > 0 (no Level)"};
 
 std::string AxisLabel(const std::string& name) {
   if (const auto i = FindDesignVariable(name)) {
@@ -40,17 +39,20 @@ int LevelOf(double g, int level) {
 }  // namespace
 
 std::string StudySvg(const sessions::SessionStudy& study, const ui::StudyTable& t,
-                     const std::string& constraint, const Design& current) {
-  if (!t.error.empty()) throw UsageError(fmt::format("No picture of study \"{}\": {}.", study.spec.name, t.error));
+                     const std::string& constraint, const Design& current,
+                     const std::string& id_prefix) {
+  if (!t.error.empty())
+    throw UsageError(fmt::format("No picture of study \"{}\": {}.", study.spec.name, t.error));
   std::size_t c = 0;
   if (!constraint.empty()) {
     const auto it = std::find(t.constraints.begin(), t.constraints.end(), constraint);
     if (it == t.constraints.end()) {
       std::string names;
       for (const std::string& n : t.constraints) names += (names.empty() ? "" : ", ") + n;
-      throw UsageError(fmt::format("--svg-constraint \"{}\" is not a constraint of the study's CSV "
-                                   "(it has: {}).",
-                                   constraint, names));
+      throw UsageError(
+          fmt::format("--svg-constraint \"{}\" is not a constraint of the study's CSV "
+                      "(it has: {}).",
+                      constraint, names));
     }
     c = static_cast<std::size_t>(it - t.constraints.begin());
   }
@@ -58,6 +60,7 @@ std::string StudySvg(const sessions::SessionStudy& study, const ui::StudyTable& 
   const std::string& id = t.constraints[c];
   const StudySpec& spec = study.spec;
   svg::Figure fig;
+  fig.id_prefix = id_prefix;
   fig.panel_width = 620;
   fig.panel_height = 460;
   svg::Plot plot;
@@ -70,20 +73,24 @@ std::string StudySvg(const sessions::SessionStudy& study, const ui::StudyTable& 
     beyond += t.level[r][c] > 1;
   }
   fig.title = fmt::format("Study \"{}\" ({}): {}", spec.name, ToString(spec.kind), id);
-  fig.caption = fmt::format("{} of {} points evaluated; g > 0 (violated) at {}, beyond Level 1 at {}",
-                            evaluated, t.x.size(), violated, beyond);
+  fig.caption =
+      fmt::format("{} of {} points evaluated; g > 0 (violated) at {}, beyond Level 1 at {}",
+                  evaluated, t.x.size(), violated, beyond);
   if (spec.kind == StudyKind::kMonteCarlo) {
     std::vector<double> v;
     for (std::size_t r = 0; r < t.x.size(); ++r) {
       if (std::isfinite(t.g[r][c])) v.push_back(t.g[r][c]);
     }
-    if (v.empty()) throw UsageError(fmt::format("No point of study \"{}\" has a value of {}.", spec.name, id));
+    if (v.empty())
+      throw UsageError(fmt::format("No point of study \"{}\" has a value of {}.", spec.name, id));
     double lo = std::min(0.0, *std::min_element(v.begin(), v.end()));
     double hi = std::max(0.0, *std::max_element(v.begin(), v.end()));
     if (!(hi > lo)) hi = lo + 1;
     const int bins = 30;
     std::vector<int> count(bins, 0);
-    for (double x : v) ++count[static_cast<std::size_t>(std::clamp(static_cast<int>((x - lo) / (hi - lo) * bins), 0, bins - 1))];
+    for (double x : v)
+      ++count[static_cast<std::size_t>(
+          std::clamp(static_cast<int>((x - lo) / (hi - lo) * bins), 0, bins - 1))];
     bool shown[2] = {false, false};
     for (int b = 0; b < bins; ++b) {
       if (!count[static_cast<std::size_t>(b)]) continue;
@@ -100,7 +107,8 @@ std::string StudySvg(const sessions::SessionStudy& study, const ui::StudyTable& 
       plot.regions.push_back(bar);
     }
     const int top = *std::max_element(count.begin(), count.end());
-    plot.series.push_back({.label = "g = 0", .x = {0, 0}, .y = {0, 1.05 * top}, .color = "#000000", .dashed = true});
+    plot.series.push_back(
+        {.label = "g = 0", .x = {0, 0}, .y = {0, 1.05 * top}, .color = "#000000", .dashed = true});
     plot.x = {fmt::format("g of {}", id), false, lo - 0.02 * (hi - lo), hi + 0.02 * (hi - lo)};
     plot.y = {"points", false, 0.0, 1.1 * top};
     plot.title = fmt::format("{} draws: P(violated) = {:.3f}", v.size(),
@@ -115,9 +123,10 @@ std::string StudySvg(const sessions::SessionStudy& study, const ui::StudyTable& 
   const StudyVariable& vy = spec.variables[1];
   plot.x = {AxisLabel(vx.name), false, vx.lower, vx.upper};
   plot.y = {AxisLabel(vy.name), false, vy.lower, vy.upper};
-  plot.title = spec.variables.size() > 2
-                   ? fmt::format("{} over {} and {} (the other inputs projected)", id, vx.name, vy.name)
-                   : fmt::format("{} over {} and {}", id, vx.name, vy.name);
+  plot.title =
+      spec.variables.size() > 2
+          ? fmt::format("{} over {} and {} (the other inputs projected)", id, vx.name, vy.name)
+          : fmt::format("{} over {} and {}", id, vx.name, vy.name);
   bool shown[kCategories] = {};
   const bool grid = spec.kind == StudyKind::kGrid && spec.variables.size() == 2 &&
                     t.x.size() == static_cast<std::size_t>(StudyPointCount(spec));
@@ -155,7 +164,8 @@ std::string StudySvg(const sessions::SessionStudy& study, const ui::StudyTable& 
           const double a = g[e], b = g[(e + 1) % 4];
           if (!std::isfinite(a) || !std::isfinite(b) || (a > 0) == (b > 0)) continue;
           const double s = a / (a - b);
-          cuts.emplace_back(px[e] + s * (px[(e + 1) % 4] - px[e]), py[e] + s * (py[(e + 1) % 4] - py[e]));
+          cuts.emplace_back(px[e] + s * (px[(e + 1) % 4] - px[e]),
+                            py[e] + s * (py[(e + 1) % 4] - py[e]));
         }
         for (std::size_t k = 0; k + 1 < cuts.size(); k += 2) {
           contour.x.insert(contour.x.end(), {cuts[k].first, cuts[k + 1].first, kNaN});

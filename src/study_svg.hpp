@@ -15,8 +15,9 @@ namespace rotorhq::cli {
 
 /// The SVG of `study` (rows `table`) for constraint `constraint` (a g: column of the table; ""
 /// for the first). Throws UsageError (cli_common.hpp) for a constraint the table has not, naming
-/// those it has.
+/// those it has. `id_prefix` keeps its element ids apart from other figures of an HTML page.
 std::string StudySvg(const sessions::SessionStudy& study, const ui::StudyTable& table,
-                     const std::string& constraint, const Design& current);
+                     const std::string& constraint, const Design& current,
+                     const std::string& id_prefix = "");
 
 }  // namespace rotorhq::cli

@@ -352,7 +352,7 @@ void DrawSeries(std::string& out, const Plot& p, const PanelFrame& f, const Seri
 }
 
 // Regions, zero lines, series and notes, clipped to the plot area.
-void DrawData(std::string& out, const Plot& p, const PanelFrame& f, int id) {
+void DrawData(std::string& out, const Plot& p, const PanelFrame& f, const std::string& id) {
   out += fmt::format("<g clip-path=\"url(#clip-{})\">\n", id);
   DrawRegions(out, p, f);
   DrawZeroLines(out, p, f);
@@ -440,8 +440,8 @@ void DrawLegend(std::string& out, const Plot& p, const PanelFrame& f, const Lege
   out += "</g>\n";
 }
 
-void RenderPanel(std::string& out, const Plot& p, int id, double ox, double oy, double w,
-                 double h) {
+void RenderPanel(std::string& out, const Plot& p, const std::string& id, double ox, double oy,
+                 double w, double h) {
   const LegendSize legend = LegendSizeOf(p);
   const PanelFrame f = FrameOf(p, ox, oy, w, h, legend.width);
   out += fmt::format("<g class=\"panel\" id=\"panel-{}\">\n", id);
@@ -503,8 +503,8 @@ std::string Render(const Figure& f) {
   }
   for (int i = 0; i < n; ++i) {
     const int r = i / columns, c = i % columns;
-    RenderPanel(out, f.panels[static_cast<std::size_t>(i)], i, c * f.panel_width,
-                head + r * f.panel_height, f.panel_width, f.panel_height);
+    RenderPanel(out, f.panels[static_cast<std::size_t>(i)], f.id_prefix + std::to_string(i),
+                c * f.panel_width, head + r * f.panel_height, f.panel_width, f.panel_height);
   }
   out += "</svg>\n";
   return out;

@@ -77,6 +77,9 @@ struct Figure {
   int columns = 1;
   double panel_width = 480;
   double panel_height = 360;
+  /// Prefix of the element ids (clip paths, panels): figures inlined in one HTML page need distinct
+  /// ones.
+  std::string id_prefix;
 };
 
 /// The SVG document of a figure.

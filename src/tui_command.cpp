@@ -3,7 +3,6 @@
 #include <string>
 
 #include "src/cli_common.hpp"
-#include "ui/app/app.hpp"
 
 namespace rotorhq::cli {
 
@@ -20,7 +19,7 @@ void RegisterTuiCommand(CLI::App& app, Runner& selected) {
       throw CLI::ValidationError("--session",
                                  "give the session file once, as FILE or as --session");
     }
-    selected = [file, session] { return ui::RunWorkbench(file->empty() ? *session : *file); };
+    selected = [file, session] { return RunFullWorkbench(file->empty() ? *session : *file); };
   });
 }
 

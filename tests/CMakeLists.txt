@@ -18,7 +18,10 @@ rotorhq_add_test_suite(rotorhq_ui_tests ui rotorhq_ui)
 # The executable's own library-free pieces (the SVG writer of the reproductions), compiled in directly.
 rotorhq_add_test_suite(rotorhq_cli_tests src rotorhq_core)
 if(TARGET rotorhq_cli_tests)
-  target_sources(rotorhq_cli_tests PRIVATE "${PROJECT_SOURCE_DIR}/src/svg.cpp")
+  # The report's chart SVG with the built-in charts (sessions) and the ui's axis symbols.
+  target_sources(rotorhq_cli_tests PRIVATE "${PROJECT_SOURCE_DIR}/src/svg.cpp"
+                 "${PROJECT_SOURCE_DIR}/src/report_chart_svg.cpp")
+  target_link_libraries(rotorhq_cli_tests PRIVATE rotorhq_ui rotorhq_sessions)
 endif()
 
 # The unit-test executables of the libraries, as one target (what the sanitizer build of .ci/test builds).

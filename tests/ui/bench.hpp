@@ -120,6 +120,7 @@ struct BenchSetup {
   std::function<std::shared_ptr<const ResponseOverlay>()> overlay;
   double now = 100.0;  ///< the clock at start
   bool load = false;   ///< open `path` from the store when it exists (else a new document)
+  ReportWriter report;  ///< the HTML report of H (null: not available)
 
   BenchSetup& Screen(Size s) { return screen = s, *this; }
   BenchSetup& Unavailable(std::string reason) { return unavailable = std::move(reason), *this; }
@@ -128,6 +129,7 @@ struct BenchSetup {
   }
   BenchSetup& Now(double t) { return now = t, *this; }
   BenchSetup& Load() { return load = true, *this; }
+  BenchSetup& Report(ReportWriter w) { return report = std::move(w), *this; }
 };
 
 struct Bench {
@@ -147,7 +149,7 @@ struct Bench {
       opt = unavailable.get();
     }
     Services sv{&evaluator, opt, store.get(), setup.overlay ? setup.overlay() : nullptr,
-                &margin_search};
+                &margin_search, setup.report};
     auto wb = std::make_unique<Workbench>(std::move(doc), BuiltInCharts(), std::move(path));
     ctl = std::make_unique<Controller>(std::move(wb), BuiltInCharts(), sv, setup.screen);
     ctl->SetClock([this] { return now; });

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
 #include "tests/ui/bench.hpp"
 #include "tests/ui/test_support.hpp"
@@ -166,6 +168,53 @@ TEST(Controller, OptimizerKeysSayItIsNotAvailable) {
   EXPECT_TRUE(b.ctl->workbench().history().empty());  // nothing was faked
 }
 
+// Polls until the controller's message contains `what` (the report is written on its own thread).
+bool PollUntil(testing::Bench& b, const std::string& what) {
+  for (int i = 0; i < 500; ++i) {
+    b.ctl->Poll();
+    if (b.Message().find(what) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+TEST(Controller, HWritesTheReportOfTheSessionAsItIsOnScreen) {
+  Design reported;
+  std::string to;
+  testing::Bench b(NewDocument(), "",
+                   testing::BenchSetup().Unavailable("no").Report(
+                       [&](const sessions::Session& s, const hq::ChartSet& charts,
+                           const std::string& path, const std::string& out) {
+                         EXPECT_TRUE(path.empty());
+                         EXPECT_NO_THROW(charts.Get("roll-quickness-tat"));
+                         reported = s.design;
+                         to = out;
+                         if (out == "taken.html")
+                           throw std::runtime_error("'taken.html' is not a report");
+                       }));
+  b.Settle();
+  b.Keys("+");  // an unsaved edit: the report shows it
+  b.Keys("H");
+  ASSERT_TRUE(b.ctl->prompting());
+  EXPECT_EQ(b.Snap().prompt.text, "rotorhq-report.html");
+  b.Key(Key::Code::kEnter);
+  EXPECT_TRUE(b.ctl->Busy());
+  ASSERT_TRUE(PollUntil(b, "wrote the HTML report to 'rotorhq-report.html'")) << b.Message();
+  EXPECT_EQ(to, "rotorhq-report.html");
+  EXPECT_EQ(reported, b.design());
+  EXPECT_NE(reported, DefaultDesign());
+  // A refusal is said, nothing else happens.
+  b.Keys("H");
+  for (int i = 0; i < 19; ++i) b.Key(Key::Code::kBackspace);
+  b.Type("taken.html");
+  ASSERT_TRUE(PollUntil(b, "no report written: 'taken.html' is not a report")) << b.Message();
+  // Without a report writer H says so.
+  Bench plain;
+  plain.Keys("H");
+  EXPECT_NE(plain.Message().find("not available"), std::string::npos);
+  EXPECT_FALSE(plain.ctl->prompting());
+}
+
 TEST(Controller, GradientAndAlgorithmCycleAndUndo) {
   Bench b;
   b.Keys("g");
@@ -187,9 +236,9 @@ TEST(Controller, EveryKeyOfTheHelpDoesSomething) {
                            Key::Of(Key::Code::kLeft), Key::Of(Key::Code::kEscape),
                            Key::Of(Key::Code::kPageDown)};
   const std::u32string chars =
-      std::u32string(U"kj+-[]JKceMFu") + kCtrlR + U"vtpmgGaAnrxlT<>sSo" + kCtrlL + U"?q" + kCtrlC;
+      std::u32string(U"kj+-[]JKceMFu") + kCtrlR + U"vtpmgGaAnrxlT<>sSoH" + kCtrlL + U"?q" + kCtrlC;
   for (char32_t c : chars) keys.push_back(Key::Char(c));
-  EXPECT_EQ(KeyHelpTable().size(), 32u);  // keep this list in step with the help
+  EXPECT_EQ(KeyHelpTable().size(), 33u);  // keep this list in step with the help
   for (const Key& k : keys) {
     Bench b;
     b.ctl->HandleKey(k);

@@ -144,7 +144,7 @@ int RunWorkbench(const std::string& session_path, WorkbenchServices services) {
     services.optimizer->SetWakeup(Wake);
     services.margin_search->SetWakeup(Wake);
     Services sv{&worker, services.optimizer.get(), services.store.get(), services.overlay,
-                services.margin_search.get()};
+                services.margin_search.get(), services.report};
     Controller ctl(std::move(wb), charts, sv, term.size());
     if (!lock_problem.empty()) {
       ctl.OpenReadOnly(lock_problem);

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "ui/app/controller.hpp"
 #include "ui/app/margin_search_driver.hpp"
 #include "ui/app/optimizer_driver.hpp"
 #include "ui/app/response_overlay.hpp"
@@ -23,6 +24,8 @@ struct WorkbenchServices {
   std::unique_ptr<MarginSearchDriver> margin_search;
   std::unique_ptr<SessionStore> store;
   std::shared_ptr<const ResponseOverlay> overlay;
+  /// The HTML report of H (src sets it; null: H says it is not available).
+  ReportWriter report = nullptr;
 };
 
 /// Opens the workbench on `session_path` (loaded when the file exists, created on the first save

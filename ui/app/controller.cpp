@@ -112,7 +112,7 @@ void Controller::ShowExternalOutput(const std::string& first_line) {
 
 bool Controller::Busy() const {
   return services_.evaluator->InFlight().has_value() || IsBusy(services_.optimizer->state()) ||
-         MarginSearchRunning() || study_worker_->running();
+         MarginSearchRunning() || study_worker_->running() || report_.valid();
 }
 
 bool Controller::TakeRedrawRequest() {
@@ -159,6 +159,7 @@ bool Controller::Poll() {
   if (TakeOptimizerEvents()) changed = true;
   if (TakeMarginSearch()) changed = true;
   if (TakeStudy()) changed = true;
+  if (TakeReport()) changed = true;
   // Evaluate what the screen shows, unless it is known or on its way.
   const Design want = ShownDesign();
   if (Cached(want)) last_shown_ = want;
@@ -228,6 +229,10 @@ Snapshot Controller::MakeSnapshot(const DisplayCaps& display, int tick) const {
                                         o.iteration + 1, o.run_iteration + 1, o.max_iterations)
                           : std::string("optimizer: evaluating the starting design");
     s.busy_seconds = std::max(0.0, Now() - busy_since_);
+  } else if (report_.valid()) {
+    s.busy = true;
+    s.activity = fmt::format("writing the HTML report to '{}'", report_path_);
+    s.busy_seconds = std::max(0.0, Now() - report_since_);
   }
   s.message = message_;
   s.severity = severity_;

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -27,6 +28,18 @@
 
 namespace rotorhq::ui {
 
+/// Writes the HTML design-review report of `session` (its charts `charts`, its file
+/// `session_path`, "" when not saved yet) to `out`; throws std::exception with one sentence when it
+/// cannot (src/html_report.hpp's WriteReport: it never replaces a file that is not a report).
+/// Called on a thread of its own.
+using ReportWriter =
+    std::function<void(const sessions::Session& session, const hq::ChartSet& charts,
+                       const std::string& session_path, const std::string& out)>;
+
+/// Where the report of `session_path` goes by default: its name with .html
+/// ("rotorhq-report.html" for a session not saved yet).
+std::string ReportPathFor(const std::string& session_path);
+
 /// The collaborators of the controller (not owned; they outlive it).
 struct Services {
   Evaluator* evaluator = nullptr;
@@ -35,6 +48,8 @@ struct Services {
   std::shared_ptr<const ResponseOverlay> overlay;  ///< for evaluations handed over by the optimizer
   /// The design-margin search (F); null: not available here (F says so).
   MarginSearchDriver* margin_search = nullptr;
+  /// The HTML report (H); null: not available here (H says so).
+  ReportWriter report = nullptr;
 };
 
 class Controller {
@@ -103,7 +118,7 @@ class Controller {
   bool confirming() const { return confirm_.has_value(); }
 
  private:
-  enum class PromptKind { kValue, kSaveAs, kOpen, kMargin };
+  enum class PromptKind { kValue, kSaveAs, kOpen, kMargin, kReport };
   struct Prompt {
     PromptKind kind;
     int var = 0;
@@ -198,6 +213,13 @@ class Controller {
   /// Takes a finished study run into the document (Poll's part). True when the screen changed.
   bool TakeStudy();
   StudyView StudyPanel() const;
+  // The HTML report (controller_report.cpp).
+  /// H: asks for the report's file name.
+  void AskReport();
+  /// Starts writing the report of the session as it is now to `out`, on a thread of its own.
+  void StartReport(const std::string& out);
+  /// Takes a finished report (Poll's part): says where it went or why not. True when it ended.
+  bool TakeReport();
 
   std::unique_ptr<Workbench> wb_;
   hq::ChartSet charts_;
@@ -224,11 +246,11 @@ class Controller {
   int run_start_k_ = 0;
   bool in_run_ = false;  ///< a run of this document was prepared and has not ended
   bool optimizer_was_busy_ = false;
-  bool search_pending_ = false;     ///< StartMarginSearch started one; its result is not taken yet
-  std::size_t search_trials_ = 0;   ///< the trials shown so far
-  double search_since_ = 0;         ///< when it started (Now())
-  double busy_since_ = 0;                ///< when the optimizer's current iteration began (Now())
-  std::function<double()> clock_;        ///< SetClock; null: std::chrono::steady_clock
+  bool search_pending_ = false;    ///< StartMarginSearch started one; its result is not taken yet
+  std::size_t search_trials_ = 0;  ///< the trials shown so far
+  double search_since_ = 0;        ///< when it started (Now())
+  double busy_since_ = 0;          ///< when the optimizer's current iteration began (Now())
+  std::function<double()> clock_;  ///< SetClock; null: std::chrono::steady_clock
   std::vector<EvaluationResult> cache_;  ///< most recently used last
   std::optional<Design> last_shown_;     ///< the design of the evaluation the panels showed last
   std::shared_ptr<const Problem> requested_problem_;  ///< of the last evaluation requested
@@ -246,6 +268,9 @@ class Controller {
   std::unique_ptr<StudyWorker> study_worker_ = std::make_unique<StudyWorker>();
   StudyTable study_table_;
   double study_loaded_at_ = 0;
+  std::future<void> report_;  ///< the report being written (valid until TakeReport takes it)
+  std::string report_path_;   ///< where it goes
+  double report_since_ = 0;   ///< when it started (Now())
 };
 
 }  // namespace rotorhq::ui

@@ -27,13 +27,15 @@ PromptView Controller::PromptPanel() const {
                          FormatValue(wb_->design()[prompt_->var]));
   } else if (prompt_->kind == PromptKind::kMargin) {
     p.label = "design margin [%] =";
-    p.hint = fmt::format(
-        "0 .. {} % of the Level 1-2 width, now {} %; Enter accepts, Esc cancels",
-        FormatShort(100 * kMaxDesignMargin, 3),
-        FormatShort(100 * wb_->problem()->settings.constraints.design_margin, 3));
+    p.hint = fmt::format("0 .. {} % of the Level 1-2 width, now {} %; Enter accepts, Esc cancels",
+                         FormatShort(100 * kMaxDesignMargin, 3),
+                         FormatShort(100 * wb_->problem()->settings.constraints.design_margin, 3));
   } else if (prompt_->kind == PromptKind::kSaveAs) {
     p.label = "save as:";
     p.hint = "Enter saves, Esc cancels";
+  } else if (prompt_->kind == PromptKind::kReport) {
+    p.label = "HTML report:";
+    p.hint = "file to write (a report there is replaced); Enter writes, Esc cancels";
   } else {
     p.label = "open:";
     p.hint = "session file; Enter opens, Esc cancels";
@@ -182,6 +184,12 @@ void Controller::SubmitPrompt() {
     log_.push_back({TimeOfDay(), Severity::kWarning, std::move(error)});
     if (log_.size() > kLogSize) log_.erase(log_.begin());
   };
+  const bool file_prompt =
+      p.kind == PromptKind::kSaveAs || p.kind == PromptKind::kOpen || p.kind == PromptKind::kReport;
+  if (file_prompt && p.text.empty()) {
+    prompt_->error = "type a file name (Esc cancels)";
+    return;
+  }
   switch (p.kind) {
     case PromptKind::kValue: {
       const ParsedNumber parsed = ParseNumber(p.text);
@@ -214,10 +222,6 @@ void Controller::SubmitPrompt() {
       return;
     }
     case PromptKind::kSaveAs: {
-      if (p.text.empty()) {
-        prompt_->error = "type a file name (Esc cancels)";
-        return;
-      }
       const bool then_quit = quit_after_save_;
       if (p.text != wb_->path() && services_.store->Exists(p.text)) {
         prompt_.reset();
@@ -230,15 +234,14 @@ void Controller::SubmitPrompt() {
       Save(p.text, then_quit);
       return;
     }
-    case PromptKind::kOpen: {
-      if (p.text.empty()) {
-        prompt_->error = "type a file name (Esc cancels)";
-        return;
-      }
+    case PromptKind::kReport:
+      prompt_.reset();
+      StartReport(p.text);
+      return;
+    case PromptKind::kOpen:
       prompt_.reset();
       TryOpen(p.text);
       return;
-    }
   }
 }
 

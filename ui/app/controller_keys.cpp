@@ -220,6 +220,9 @@ void Controller::HandleKey(const Key& key) {
         Save(wb_->path(), false);
       }
       return;
+    case U'H':
+      AskReport();
+      return;
     case U'S':
       prompt_ = Prompt{PromptKind::kSaveAs, 0, read_only_ ? std::string() : wb_->path(), "", ""};
       return;

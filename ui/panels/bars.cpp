@@ -40,6 +40,7 @@ const std::vector<KeyHelp>& KeyHelpTable() {
       {"s", "save the session"},
       {"S", "save as a new file"},
       {"o", "open a session file"},
+      {"H", "write the HTML report"},
       {"Ctrl-L", "redraw the screen"},
       {"?", "this help"},
       {"q  Ctrl-C", "quit (asks if unsaved)"},

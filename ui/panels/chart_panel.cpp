@@ -16,21 +16,6 @@
 namespace rotorhq::ui {
 namespace {
 
-// Axis quantity names of the spec files ("delta_phi_min", "p_pk/delta_phi_pk", "omega_bw", "tau_p")
-// as symbols: "Δφ_min", "p_pk/Δφ_pk", "ω_BW", "τ_p".
-std::string AxisSymbol(std::string name) {
-  static const std::pair<std::string_view, std::string_view> kWords[] = {
-      {"delta_", "Δ"}, {"theta", "θ"}, {"phi", "φ"},  {"psi", "ψ"},
-      {"omega", "ω"},  {"tau", "τ"},   {"_bw", "_BW"}};
-  for (const auto& [word, symbol] : kWords) {
-    for (std::size_t pos = name.find(word); pos != std::string::npos;
-         pos = name.find(word, pos + symbol.size())) {
-      name.replace(pos, word.size(), symbol);
-    }
-  }
-  return name;
-}
-
 // "Roll quickness, TA&T", "Roll quickness", "Roll Q".
 std::vector<std::string> ChartTitles(const std::string& t) {
   std::vector<std::string> out = {t};

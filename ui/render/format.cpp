@@ -156,4 +156,17 @@ std::string PadLeft(const std::string& s, int w) {
   return std::string(static_cast<std::size_t>(w - tw), ' ') + s;
 }
 
+std::string AxisSymbol(std::string name) {
+  static const std::pair<std::string_view, std::string_view> kWords[] = {
+      {"delta_", "Δ"}, {"theta", "θ"}, {"phi", "φ"},  {"psi", "ψ"},
+      {"omega", "ω"},  {"tau", "τ"},   {"_bw", "_BW"}};
+  for (const auto& [word, symbol] : kWords) {
+    for (std::size_t pos = name.find(word); pos != std::string::npos;
+         pos = name.find(word, pos + symbol.size())) {
+      name.replace(pos, word.size(), symbol);
+    }
+  }
+  return name;
+}
+
 }  // namespace rotorhq::ui

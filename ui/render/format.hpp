@@ -44,4 +44,8 @@ inline std::string Disp(std::string_view text, bool unicode) {
   return unicode ? std::string(text) : Ascii(text);
 }
 
+/// Axis quantity names of the spec files ("delta_phi_min", "p_pk/delta_phi_pk", "omega_bw",
+/// "tau_p") as symbols: "Δφ_min", "p_pk/Δφ_pk", "ω_BW", "τ_p".
+std::string AxisSymbol(std::string name);
+
 }  // namespace rotorhq::ui
