@@ -50,10 +50,13 @@ pre.data { display: none; }
   body { max-width: none; padding: 0; font-size: 11px; }
   nav { display: none; }
   section { break-before: page; }
-  section#overview { break-before: auto; }
+  section#overview, section#design { break-before: auto; }
   figure, tr, .summary { break-inside: avoid; }
   h2, h3 { break-after: avoid; }
-  figure.chart { width: 48%; }
+  /* Two charts a page at a legible size (the screen's two columns would print at 5 pt). */
+  figure.chart { width: 100%; text-align: center; }
+  figure.chart svg { width: auto; max-width: 100%; height: 118mm; }
+  figure.plot svg { width: 100%; height: auto; }
 }
 )css";
 
@@ -97,11 +100,9 @@ StateText StateOf(ui::ConstraintState s) {
 // technology by its <title> and the figure's caption.
 std::string InlineFigure(const svg::Figure& fig, const std::string& id,
                          const std::string& caption) {
-  std::string s = svg::Render(fig);
-  if (s.rfind("<?xml", 0) == 0) s.erase(0, s.find('\n') + 1);
-  const std::string open = "<svg ";
-  s.replace(0, open.size(),
-            fmt::format("<svg id=\"{0}\" role=\"img\" aria-label=\"{1}\" ", id, Escape(fig.title)));
+  const std::string s =
+      InlineSvg(svg::Render(fig),
+                fmt::format("id=\"{}\" role=\"img\" aria-label=\"{}\"", id, Escape(fig.title)));
   return fmt::format(
       "<figure class=\"plot\" aria-describedby=\"{0}-cap\">\n{1}<figcaption "
       "id=\"{0}-cap\">{2}</figcaption>\n</figure>\n",
@@ -138,21 +139,37 @@ void Overview(std::string& o, const ReportInput& in) {
       "<div class=\"summary\" id=\"summary\" data-evaluated=\"{}\" data-feasible=\"{}\" "
       "data-objective=\"{}\" data-control-effort=\"{}\" data-violation=\"{}\" data-phase=\"{}\" "
       "data-design-margin=\"{}\">\n",
-      sm.evaluated ? "true" : "false", sm.feasible ? "true" : "false", Exact(sm.objective),
-      Exact(sm.control_effort), Exact(sm.violation), Escape(sm.phase), Exact(sm.design_margin));
+      sm.evaluated ? "true" : "false", sm.feasible ? "true" : "false",
+      sm.evaluated ? Exact(sm.objective) : "", sm.evaluated ? Exact(sm.control_effort) : "",
+      sm.evaluated ? Exact(sm.violation) : "", Escape(sm.phase), Exact(sm.design_margin));
   if (sm.evaluated) {
     o += fmt::format("<div><b>Hard constraints</b>{}</div>",
                      sm.feasible ? "<span class=\"good\">✓ feasible</span>"
                                  : fmt::format("<span class=\"bad\">✗ infeasible, Σ g⁺ = {}</span>",
                                                Num(sm.violation)));
     o += fmt::format("<div><b>Control effort J</b>{} deg² s</div>", Num(sm.control_effort, 5));
-    o += fmt::format("<div><b>Objective ({} phase)</b>{}</div>", Escape(sm.phase),
-                     Num(sm.objective, 5));
+    o += fmt::format("<div><b>Objective ({} phase)</b>{}{}</div>", Escape(sm.phase),
+                     Num(sm.objective, 5),
+                     sm.phase == "objective" ? " deg² s" : " (sum of violations)");
+    std::string violated, off;
+    for (const ui::ConstraintRow& r : in.snapshot.constraints) {
+      if (!r.on) off += (off.empty() ? "" : ", ") + r.name;
+      if (r.on && r.cls == ConstraintClass::kHard && r.state == ui::ConstraintState::kViolated)
+        violated += (violated.empty() ? "" : ", ") + r.name;
+    }
+    if (!violated.empty())
+      o += fmt::format("<div><b>Hard constraints violated</b><span class=\"bad\">✗ {}</span></div>",
+                       Escape(violated));
     if (!sm.soft_unmet.empty())
-      o += fmt::format("<div><b>Soft constraints not met</b>{}</div>", Escape(sm.soft_unmet));
+      o += fmt::format("<div><b>Soft constraints not met</b><span class=\"bad\">✗ {}</span></div>",
+                       Escape(sm.soft_unmet));
+    if (!off.empty()) o += fmt::format("<div><b>Switched off</b>{}</div>", Escape(off));
     o += fmt::format("<div><b>Design margin</b>{:g} %</div>", 100 * sm.design_margin);
     o += fmt::format("<div><b>Gradients</b>{}</div>", Escape(in.gradient_methods));
     o += fmt::format("<div><b>Evaluation</b>{:.0f} ms</div>", 1e3 * sm.evaluation_seconds);
+  } else {
+    o += "<div><b>Hard constraints</b><span class=\"bad\">? not evaluated: every constraint is "
+         "unknown</span></div>";
   }
   o += "</div>\n";
   o += fmt::format("<p class=\"note\" id=\"trim\">Trim: {}</p>\n", Escape(in.trim_summary));
@@ -175,8 +192,11 @@ void DesignSection(std::string& o, const ReportInput& in) {
       note =
           fmt::format("{} frequency {:.3f} /rev", r.frequency_label, *r.coupled_frequency_per_rev);
     if (r.frozen) note += std::string(note.empty() ? "" : "; ") + "frozen (held by the optimizer)";
-    const bool at_bound = r.value <= r.lower || r.value >= r.upper;
-    if (at_bound) note += std::string(note.empty() ? "" : "; ") + "at a bound";
+    const double tol = 1e-9 * (r.upper - r.lower);  // an optimizer's bound is met to rounding
+    const char* bound = r.value <= r.lower + tol   ? "at its lower bound"
+                        : r.value >= r.upper - tol ? "at its upper bound"
+                                                   : nullptr;
+    if (bound) note += std::string(note.empty() ? "" : "; ") + bound;
     o += fmt::format(
         "<tr data-variable=\"{}\" data-value=\"{}\" data-initial=\"{}\" data-lower=\"{}\" "
         "data-upper=\"{}\"><th scope=\"row\">{} <small>({})</small></th>{}{}{}{}{}{}{}{}</tr>\n",
@@ -190,19 +210,54 @@ void DesignSection(std::string& o, const ReportInput& in) {
   o += "</tbody></table>\n</section>\n";
 }
 
+// The constraint row of `name`, or null.
+const ui::ConstraintRow* RowOf(const ReportInput& in, const std::string& name) {
+  for (const ui::ConstraintRow& r : in.snapshot.constraints)
+    if (r.name == name) return &r;
+  return nullptr;
+}
+
 void ChartsSection(std::string& o, const ReportInput& in) {
   OpenSection(o, "charts", "ADS-33 charts");
+  // The charts read a response that settles; say so when the closed loop does not.
+  std::string unstable;
+  for (const ui::ConstraintRow& r : in.snapshot.constraints) {
+    if (r.on && r.state == ui::ConstraintState::kViolated &&
+        r.name.find("stability") != std::string::npos)
+      unstable += (unstable.empty() ? "" : ", ") + r.name;
+  }
+  if (!unstable.empty()) {
+    o += fmt::format(
+        "<p class=\"bad\" id=\"unstable\">✗ The design is unstable ({} violated): its manoeuvres "
+        "do "
+        "not settle, and the chart points below describe a diverging response; read them with "
+        "care.</p>\n",
+        Escape(unstable));
+  }
   o += "<div class=\"charts\">\n";
-  int i = 0;
-  for (const ui::ChartView& c : in.snapshot.charts) {
-    const std::string id = fmt::format("chart-{}", i++);
+  for (std::size_t i = 0; i < in.snapshot.charts.size(); ++i) {
+    const ui::ChartView& c = in.snapshot.charts[i];
+    const std::string id = fmt::format("chart-{}", i);
     o += fmt::format("<figure class=\"chart\" id=\"fig-{}\" data-chart-id=\"{}\">\n", id,
                      Escape(c.chart.id));
     o += ChartSvg(c, id);
-    const std::string where =
-        c.has_point ? fmt::format("{}, g = {:+.4f}",
-                                  c.level ? fmt::format("Level {}", c.level) : "no Level", c.g)
-                    : "no point: " + c.note;
+    std::string where = "no point: " + c.note;
+    if (c.has_point) {
+      where = fmt::format("{}, g = {:+.4f} to the Level 1 boundary",
+                          c.level == 0                      ? std::string("no Level")
+                          : c.level >= 2 && !c.chart.level2 ? std::string("not Level 1")
+                                                            : fmt::format("Level {}", c.level),
+                          c.g);
+      // With a design margin the constraint is to the moved boundary: both are said.
+      const ui::ConstraintRow* row =
+          i < in.chart_constraints.size() ? RowOf(in, in.chart_constraints[i]) : nullptr;
+      if (c.design_margin > 0 && row && std::isfinite(row->g)) {
+        where += fmt::format(
+            "; the constraint, to the boundary the {:g} % design margin moved: "
+            "g = {:+.4f} {}",
+            100 * c.design_margin, row->g, StateOf(row->state).symbol);
+      }
+    }
     o += fmt::format("<figcaption>{} ({}): {}{}</figcaption>\n</figure>\n", Escape(c.short_title),
                      Escape(c.chart.id), Escape(where),
                      c.chart.provisional() ? " — provisional data" : "");
@@ -211,8 +266,11 @@ void ChartsSection(std::string& o, const ReportInput& in) {
   o += "<p class=\"note\">Each chart: the Level 1, 2 and 3 regions (named in the chart, Level 3 "
        "hatched), the design (● Level 1, ▲ Level 2, ■ Level 3, ◇ no Level), the trail of the "
        "accepted history entries before it, and the perpendicular from the design to the Level 1 "
-       "boundary whose length is the constraint value g of the paper's Eq. (3). Dashed boundaries "
-       "are provisional (grade C) data.</p>\n</section>\n";
+       "boundary whose length is the constraint value g of the paper's Eq. (3). The length is "
+       "measured in the chart's scaled axes (each axis over its distance scale), so the "
+       "perpendicular looks oblique where the drawn axes are not to that scale, and on a "
+       "bandwidth chart it may end at the boundary's last point. Dashed boundaries are "
+       "provisional (grade C) data.</p>\n</section>\n";
 }
 
 void ConstraintsSection(std::string& o, const ReportInput& in) {
@@ -230,9 +288,15 @@ void ConstraintsSection(std::string& o, const ReportInput& in) {
   for (const ui::ConstraintRow& r : in.snapshot.constraints) {
     const std::string cls = r.on ? StateOf(r.state).css : "off";
     std::string detail = r.detail;
+    if (const auto k = detail.find(" (e switches it on)"); k != std::string::npos)
+      detail.erase(k, 19);
+    const std::string unit = r.unit == "-" ? "" : " " + r.unit;
+    // Only what the optimizer uses has a gradient.
+    const std::string gradient =
+        r.on && r.cls != ConstraintClass::kCheckOnly ? r.gradient : std::string("–");
     if (!r.fallback.empty()) detail += (detail.empty() ? "" : "; ") + ("fallback: " + r.fallback);
     std::string margin = r.margins;
-    if (margin.empty() && std::isfinite(r.g)) margin = fmt::format("{:+.4g} {}", -r.g, r.unit);
+    if (margin.empty() && std::isfinite(r.g)) margin = fmt::format("{:+.4g}{}", -r.g, unit);
     o += fmt::format(
         "<tr class=\"{}\" data-constraint=\"{}\" data-value=\"{}\" data-level=\"{}\" "
         "data-class=\"{}\" data-on=\"{}\">{}<th scope=\"row\">{}</th>{}{}{}{}{}{}{}</tr>\n",
@@ -240,10 +304,10 @@ void ConstraintsSection(std::string& o, const ReportInput& in) {
         r.on ? "true" : "false", Td(r.on ? StateOf(r.state).symbol : "– off", "state"),
         Escape(r.name), Td(r.on ? std::string(ToString(r.cls)) : "off"),
         Td(Escape(r.value_text), "num"),
-        Td(std::isfinite(r.g) ? fmt::format("{:+.4f} {}", r.g, r.unit) : "—", "num"),
+        Td(std::isfinite(r.g) ? fmt::format("{:+.4f}{}", r.g, unit) : "—", "num"),
         Td(Escape(margin), "num"),
         Td(r.level ? fmt::format("<span class=\"level{0}\">Level {0}</span>", *r.level) : "—"),
-        Td(Escape(r.gradient)), Td(Escape(detail)));
+        Td(Escape(gradient)), Td(Escape(detail)));
   }
   o += "</tbody></table>\n";
   o += "</section>\n";
@@ -260,7 +324,7 @@ void HistorySection(std::string& o, const ReportInput& in) {
   }
   svg::Figure top;
   top.title = "Objective and maximum violation against history entry";
-  top.caption = "accepted entries joined; rejected candidates as hollow markers";
+  top.caption = "accepted entries joined; rejected candidates as red crosses";
   top.columns = 2;
   top.panel_width = 540;
   top.panel_height = 300;
@@ -390,7 +454,7 @@ void ModesSection(std::string& o, const ReportInput& in) {
                  {"Mode", "Stable", "Re λ (1/s)", "Im λ (rad/s)", "ω<sub>n</sub> (rad/s)",
                   "Frequency (/rev)", "Damping ζ", "Rotor group"});
   for (const Mode& m : in.modes.modes) {
-    const bool stable = m.eigenvalue.real() < 0;
+    const double re = m.eigenvalue.real();
     const std::string group =
         m.rotor_group
             ? std::string(RotorGroupName(*m.rotor_group)) + (m.coupled ? " (coupled)" : "")
@@ -400,8 +464,9 @@ void ModesSection(std::string& o, const ReportInput& in) {
         "scope=\"row\">{}</th>{}{}{}{}{}{}{}</tr>\n",
         Escape(m.name), Exact(m.eigenvalue.real()), Exact(std::abs(m.eigenvalue.imag())),
         Exact(m.damping_ratio), Escape(m.name),
-        Td(stable ? "<span class=\"good\">✓ stable</span>"
-                  : "<span class=\"bad\">✗ unstable</span>"),
+        Td(re < 0    ? "<span class=\"good\">✓ stable</span>"
+           : re == 0 ? "○ neutral (Re λ = 0)"
+                     : "<span class=\"bad\">✗ unstable</span>"),
         Td(Num(m.eigenvalue.real(), 5), "num"), Td(Num(std::abs(m.eigenvalue.imag()), 5), "num"),
         Td(Num(m.natural_frequency_rad_s, 5), "num"), Td(Num(m.frequency_per_rev, 4), "num"),
         Td(Num(m.damping_ratio, 4), "num"), Td(Escape(group)));
@@ -428,7 +493,7 @@ void StudiesSection(std::string& o, const ReportInput& in) {
       o += fmt::format("<figure class=\"plot study\" aria-label=\"Study {}\">\n{}</figure>\n",
                        Escape(s.name), s.svg);
     } else {
-      o += fmt::format("<p class=\"bad\">No picture: {}</p>\n", Escape(s.note));
+      o += fmt::format("<p class=\"bad\">{}</p>\n", Escape(s.note));
     }
   }
   o += "</section>\n";
@@ -441,7 +506,7 @@ void ProvenanceSection(std::string& o, const ReportInput& in) {
       "ADS-33E-PRF figures, B secondary digitization, C provisional (flagged wherever "
       "shown).</p>\n",
       Escape(in.version), Escape(in.generated), Escape(in.case_label),
-      in.spec_file.empty() ? std::string("the built-in ADS-33 charts (data/ads33-charts)")
+      in.spec_file.empty() ? std::string("the built-in ADS-33 charts (data/specs/ads33-hover.json)")
                            : "the built-in charts with the session's spec file " +
                                  Escape(in.spec_file) + " merged over them");
   o += TableStart("spec-table", "Where each chart's boundaries come from",
@@ -454,22 +519,34 @@ void ProvenanceSection(std::string& o, const ReportInput& in) {
   o += "</tbody></table>\n";
   o += "<p class=\"note\">The evaluation below is what <code>rotorhq eval --json</code> gives for "
        "this session (machine-readable; not shown).</p>\n";
-  std::string json = in.evaluation.dump();
-  // A JSON data block: "</" would end it early.
-  for (std::size_t p = json.find("</"); p != std::string::npos; p = json.find("</", p + 3))
-    json.replace(p, 2, "<\\/");
+  // A JSON data block: no "<" at all (it occurs in JSON only inside strings, where \u003c is the
+  // same character), so no "</script" or "<!--" can end or confuse it.
+  std::string json;
+  for (char ch : in.evaluation.dump())
+    json += ch == '<' ? std::string("\\u003c") : std::string(1, ch);
   o += "<script type=\"application/json\" id=\"evaluation-json\">" + json + "</script>\n";
   o += "</section>\n";
 }
 
 }  // namespace
 
+std::string_view ReportHead() {
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+         "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+         "<meta name=\"generator\" content=\"rotorhq";
+}
+
+std::string InlineSvg(std::string svg_document, const std::string& attributes) {
+  if (svg_document.rfind("<?xml", 0) == 0) svg_document.erase(0, svg_document.find('\n') + 1);
+  if (svg_document.rfind("<svg ", 0) == 0) svg_document.insert(5, attributes + " ");
+  return svg_document;
+}
+
 std::string RenderReportHtml(const ReportInput& in) {
   std::string o;
   o.reserve(1 << 20);
-  o += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
-  o += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  o += fmt::format("<meta name=\"generator\" content=\"rotorhq {}\">\n", Escape(in.version));
+  o += ReportHead();
+  o += fmt::format(" {}\">\n", Escape(in.version));
   o += fmt::format("<title>{} — rotorhq design review</title>\n", Escape(in.title));
   o += "<style>" + std::string(kStyle) + "</style>\n</head>\n<body>\n";
   Overview(o, in);

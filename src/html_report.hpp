@@ -54,10 +54,16 @@ struct ReportInput {
   std::vector<ReportSpecSource> spec;
   Json evaluation;           ///< EvaluationToJson of the design (embedded as a JSON data block)
   std::string trim_summary;  ///< one line: the trim's status and controls
+  /// The constraint of each chart of the snapshot (ProblemChart::constraint), in its order.
+  std::vector<std::string> chart_constraints;
 };
 
 /// The whole HTML document.
 std::string RenderReportHtml(const ReportInput& in);
+
+/// The page's fixed beginning (up to "rotorhq" in its generator tag): every report starts with
+/// these bytes.
+std::string_view ReportHead();
 
 /// The SVG of one ADS-33 chart (report_chart_svg.cpp): Level 1, 2 and 3 regions (colour and a
 /// label in each), the boundaries, the Level 1 boundary the design margin moved, the trail, the
@@ -76,8 +82,14 @@ struct Case;
 ReportInput GatherReport(const Case& c, const std::string& generated, bool progress);
 
 /// Writes the report of `c` to `out` atomically. Refuses (UsageError, one sentence) to replace the
-/// session file, a folder, or an existing file that is not a rotorhq report (unless `force`).
-void WriteReport(const Case& c, const std::string& out, bool force, bool progress);
+/// session file, a folder or anything not a regular file, or an existing file that is not a rotorhq
+/// report (unless `force`). Returns why the design could not be evaluated ("" when it was: the
+/// report is written either way and says so).
+std::string WriteReport(const Case& c, const std::string& out, bool force, bool progress);
+
+/// An SVG document (svg::Render, StudySvg) for inlining in the page: without its XML declaration,
+/// `attributes` added to the <svg> element.
+std::string InlineSvg(std::string svg_document, const std::string& attributes);
 
 /// A double at full precision (the shortest decimal that reads back to it), "" for NaN / inf
 /// (so an attribute says "no value" rather than a wrong number).

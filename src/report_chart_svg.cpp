@@ -139,8 +139,11 @@ std::string PointSymbol(int level, double x, double y, const std::string& attrs,
   }
 }
 
-std::string LevelName(int level) {
-  return level == 0 ? std::string("no Level") : fmt::format("Level {}", level);
+// "Level 2"; on a chart without a Level 2/3 boundary a Level 2 means only "not Level 1".
+std::string LevelName(int level, bool has_l2 = true) {
+  if (level == 0) return "no Level";
+  if (level >= 2 && !has_l2) return "not Level 1";
+  return fmt::format("Level {}", level);
 }
 
 }  // namespace
@@ -162,7 +165,8 @@ std::string ChartSvg(const ui::ChartView& v, const std::string& id) {
         "The design is at {} = {:.4g} {}, {} = {:.4g} {}: {}{}. g = {:+.4f} (signed distance to "
         "the Level 1 boundary in the chart's scaled axes, g <= 0 inside Level 1)",
         xname, v.point.x * xs, c.x.display_unit, yname, v.point.y * ys, c.y.display_unit,
-        LevelName(v.level), v.outside_domain ? " (outside a boundary's domain)" : "", v.g);
+        LevelName(v.level, c.level2.has_value()),
+        v.outside_domain ? " (outside a boundary's domain)" : "", v.g);
     if (v.has_foot) {
       desc += fmt::format("; the perpendicular meets the Level 1 boundary at ({:.4g}, {:.4g})",
                           v.foot.x * xs, v.foot.y * ys);
@@ -170,6 +174,7 @@ std::string ChartSvg(const ui::ChartView& v, const std::string& id) {
     desc += ".";
   } else {
     desc = "No point for this design: " + (v.note.empty() ? std::string("not evaluated") : v.note);
+    if (desc.back() != '.') desc += '.';
   }
   if (!v.trail.empty()) {
     desc += fmt::format(
@@ -296,10 +301,35 @@ std::string ChartSvg(const ui::ChartView& v, const std::string& id) {
                     Exact(v.point.x * xs), Exact(v.point.y * ys), v.level, Exact(v.g));
     out += PointSymbol(v.level, f.px(v.point.x), f.py(v.point.y), attrs);
   } else {
+    // The reason on a white box, in lines of whole words that fit the plot (the caption and the
+    // text alternative have it whole).
+    std::vector<std::string> lines{"no point:"};
+    std::string word;
+    for (std::size_t k = 0; k <= v.note.size(); ++k) {
+      if (k < v.note.size() && v.note[k] != ' ') {
+        word += v.note[k];
+        continue;
+      }
+      if (word.empty()) continue;
+      if (lines.back().size() + word.size() + 1 > 52) lines.emplace_back();
+      lines.back() += (lines.back().empty() ? "" : " ") + word;
+      word.clear();
+    }
+    if (lines.size() > 5) {
+      lines.resize(5);
+      lines.back() += " …";
+    }
+    const double top = kTop + kPlotH / 2 - 9.0 * static_cast<double>(lines.size());
     out += fmt::format(
-        "<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\" font-size=\"13\" "
-        "fill=\"#a11d1d\">no point: {}</text>\n",
-        kLeft + kPlotW / 2, kTop + kPlotH / 2, svg::Escape(v.note.substr(0, 70)));
+        "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"white\" "
+        "fill-opacity=\"0.9\" stroke=\"#a11d1d\"/>\n",
+        kLeft + 12, top - 14, kPlotW - 24, 18.0 * static_cast<double>(lines.size()) + 10);
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      out += fmt::format(
+          "<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\" font-size=\"12\" "
+          "fill=\"#a11d1d\">{}</text>\n",
+          kLeft + kPlotW / 2, top + 18.0 * static_cast<double>(k), svg::Escape(lines[k]));
+    }
   }
 
   // Axes: ticks and labels.
@@ -333,7 +363,7 @@ std::string ChartSvg(const ui::ChartView& v, const std::string& id) {
   };
   legend(PointSymbol(v.has_point ? v.level : 0, 10, 0, "", "legend-symbol"),
          v.has_point ? fmt::format("design, {} (● Level 1, ▲ Level 2, ■ Level 3), g = {:+.4f}",
-                                   LevelName(v.level), v.g)
+                                   LevelName(v.level, has_l2), v.g)
                      : "no point for this design");
   legend(fmt::format(
              "<line x1=\"0\" y1=\"0\" x2=\"22\" y2=\"0\" stroke=\"{}\" stroke-width=\"2.4\"{}/>",

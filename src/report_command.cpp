@@ -3,8 +3,11 @@
 #include <sys/stat.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <ctime>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -56,19 +59,27 @@ std::vector<std::vector<hq::ChartPoint>> FullTrail(const ui::Workbench& wb, cons
       fmt::print(stderr, "rotorhq: evaluating {} history entries for the charts' trail...\n",
                  todo.size());
     std::atomic<std::size_t> next{0};
-    auto work = [&] {
-      for (std::size_t i = next++; i < todo.size(); i = next++) {
-        try {
-          const Evaluation ev = Evaluate(*wb.problem(), history[todo[i]].design);
-          if (ev.ok()) marks[todo[i]] = ui::MarksOf(wb.charts(), ev);
-        } catch (const std::invalid_argument&) {
-          // A design the problem no longer takes (bounds changed): no trail point.
+    std::exception_ptr failure[2];
+    auto work = [&](int t) {
+      try {
+        for (std::size_t i = next++; i < todo.size(); i = next++) {
+          try {
+            const Evaluation ev = Evaluate(*wb.problem(), history[todo[i]].design);
+            if (ev.ok()) marks[todo[i]] = ui::MarksOf(wb.charts(), ev);
+          } catch (const std::invalid_argument&) {
+            // A design the problem no longer takes (bounds changed): no trail point.
+          }
         }
+      } catch (...) {
+        failure[t] = std::current_exception();  // rethrown once both threads are done
+        next = todo.size();
       }
     };
-    std::thread helper(work);
-    work();
+    std::thread helper(work, 1);
+    work(0);
     helper.join();
+    for (const std::exception_ptr& e : failure)
+      if (e) std::rethrow_exception(e);
   }
   std::vector<std::vector<hq::ChartPoint>> trail(wb.charts().size());
   for (std::size_t k : entries) {
@@ -84,6 +95,52 @@ std::string GradientMethods(const OptimizerSettings& s) {
                      ToString(s.pitch_quickness_gradient), ToString(s.algorithm));
 }
 
+// What a study varied and what its session summary says of all its points and constraints.
+std::vector<std::string> StudyFacts(const sessions::SessionStudy& st) {
+  std::vector<std::string> f;
+  std::string inputs;
+  for (const StudyVariable& v : st.spec.variables) {
+    inputs += fmt::format("{}{} from {:g} to {:g}{}", inputs.empty() ? "" : "; ", v.name, v.lower,
+                          v.upper, v.count > 0 ? fmt::format(" ({} values)", v.count) : "");
+  }
+  for (const StudyParameter& p : st.spec.parameters) {
+    inputs += fmt::format("{}{} {}({:g}, {:g})", inputs.empty() ? "" : "; ", p.name,
+                          ToString(p.distribution), p.a, p.b);
+  }
+  f.push_back(fmt::format("Inputs: {}{}.", inputs,
+                          st.spec.kind == StudyKind::kGrid
+                              ? std::string()
+                              : fmt::format("; {} points, seed {}", st.spec.points, st.spec.seed)));
+  const nlohmann::json& sm = st.summary;
+  auto num = [&sm](const char* key) { return sm.contains(key) ? sm[key].get<double>() : -1.0; };
+  if (!sm.contains("done")) {
+    f.push_back("Not run yet (no summary in the session).");
+    return f;
+  }
+  f.push_back(fmt::format(
+      "All constraints: {:g} of {:g} points done, {:g} evaluated, {:g} feasible; Level 1 on every "
+      "chart at {:g} of the {:g} points whose Level is determined.",
+      num("done"), num("points"), num("evaluated"), num("feasible"), num("level1"),
+      num("level_determined")));
+  if (sm.contains("probability_of_leaving_level1")) {
+    std::string ci;
+    if (sm.contains("probability_of_leaving_level1_ci95"))
+      ci = fmt::format(" (95 % interval {:.3f} to {:.3f})",
+                       sm["probability_of_leaving_level1_ci95"][0].get<double>(),
+                       sm["probability_of_leaving_level1_ci95"][1].get<double>());
+    f.push_back(fmt::format("Probability of leaving Level 1 (any chart): {:.3f}{}.",
+                            num("probability_of_leaving_level1"), ci));
+  }
+  if (sm.contains("best") && sm["best"].contains("index")) {
+    f.push_back(fmt::format("Best feasible point: {} (objective {:.5g}).",
+                            sm["best"]["index"].get<long long>(),
+                            sm["best"].value("objective", std::nan(""))));
+  } else {
+    f.push_back("No feasible point.");
+  }
+  return f;
+}
+
 std::vector<ReportStudy> Studies(const Case& c) {
   std::vector<ReportStudy> out;
   const int count = static_cast<int>(c.session.studies.size());
@@ -94,12 +151,16 @@ std::vector<ReportStudy> Studies(const Case& c) {
     r.kind = std::string(ToString(st.spec.kind));
     r.csv = st.spec.csv;
     const ui::StudyTable table = ui::LoadStudyTable(ui::StudyCsvPath(st, c.session_path), &st.spec);
-    r.facts = ui::MakeStudyView(table, st, i, count, 0, c.design()).lines;
+    r.facts = StudyFacts(st);
+    if (!table.constraints.empty()) {
+      r.facts.push_back(
+          fmt::format("The picture and what follows: g of {}.", table.constraints[0]));
+    }
+    for (const std::string& line : ui::MakeStudyView(table, st, i, count, 0, c.design()).lines)
+      r.facts.push_back(line);
     try {
-      r.svg = StudySvg(st, table, "", c.design(), fmt::format("study{}-", i));
-      if (r.svg.rfind("<?xml", 0) == 0) r.svg.erase(0, r.svg.find('\n') + 1);
-      r.svg.replace(0, 5,
-                    fmt::format("<svg role=\"img\" aria-label=\"Study {}\" ", svg::Escape(r.name)));
+      r.svg = InlineSvg(StudySvg(st, table, "", c.design(), fmt::format("study{}-", i)),
+                        fmt::format("role=\"img\" aria-label=\"Study {}\"", svg::Escape(r.name)));
     } catch (const UsageError& e) {
       r.note = e.what();
     }
@@ -150,11 +211,17 @@ ReportInput GatherReport(const Case& c, const std::string& generated, bool progr
   src.overlay = overlay ? &*overlay : nullptr;
   if (!ev.ok()) src.evaluation_error = ev.message;
   in.snapshot = ui::BuildSnapshot(src);
+  if (ev.ok()) in.snapshot.summary.soft_unmet = ui::SoftUnmetNames(ev);
+  for (const ui::ProblemChart& pc : wb->charts()) in.chart_constraints.push_back(pc.constraint);
   // The whole optimization's path, not the workbench's last 24 entries.
   const auto trail = FullTrail(*wb, c.design(), progress);
-  for (std::size_t i = 0; i < in.snapshot.charts.size() && i < trail.size(); ++i)
-    in.snapshot.charts[i].trail = trail[i];
-  in.snapshot.summary.failure = ev.ok() ? "" : ev.message;
+  for (std::size_t i = 0; i < in.snapshot.charts.size() && i < trail.size(); ++i) {
+    ui::ChartView& v = in.snapshot.charts[i];
+    // A switched-off chart shows nothing of this problem (its points were of another).
+    const ConstraintDefinition* d = problem.constraints.Find(wb->charts()[i].constraint);
+    v.trail =
+        d && !IsOn(*d, problem.settings.constraints) ? std::vector<hq::ChartPoint>{} : trail[i];
+  }
   in.gradient_methods = GradientMethods(wb->settings());
   if (ev.ok()) {
     in.roll = ui::TimeHistory(problem, ev, 0, src.overlay);
@@ -179,36 +246,49 @@ ReportInput GatherReport(const Case& c, const std::string& generated, bool progr
   return in;
 }
 
+// Whether the regular file `path` starts as a page this command writes (its head up to the
+// generator tag, byte for byte: a page that merely embeds one is not a report).
 bool IsRotorhqReport(const std::string& path) {
-  std::ifstream f(path);
-  std::string head(2048, '\0');
+  const std::string want(ReportHead());
+  std::ifstream f(path, std::ios::binary);
+  std::string head(want.size(), '\0');
   f.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(f.gcount()));
-  return head.find("<meta name=\"generator\" content=\"rotorhq") != std::string::npos;
+  return f.gcount() == static_cast<std::streamsize>(want.size()) && head == want;
 }
 
-void WriteReport(const Case& c, const std::string& out, bool force, bool progress) {
+std::string WriteReport(const Case& c, const std::string& out, bool force, bool progress) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!c.session_path.empty() && fs::equivalent(out, c.session_path, ec))
     throw UsageError(fmt::format("The report '{}' would replace the session file itself.", out));
+  if (out.empty()) throw UsageError("Give the report's file name with -o.");
+  const fs::path folder = fs::path(out).parent_path();
+  if (!folder.empty() && !fs::is_directory(folder, ec))
+    throw UsageError(fmt::format("The folder of '{}' does not exist.", out));
   const bool exists = fs::exists(out, ec);
   if (exists && fs::is_directory(out, ec))
     throw UsageError(fmt::format("'{}' is a folder; give the report's file name with -o.", out));
+  // Not read at all unless it is a regular file (a FIFO would block the read).
+  if (exists && !fs::is_regular_file(out, ec))
+    throw UsageError(fmt::format("'{}' exists and is not a regular file; give another -o.", out));
   if (exists && !force && !IsRotorhqReport(out)) {
     throw UsageError(fmt::format(
         "'{}' exists and is not a rotorhq report; give another -o or --force to replace it.", out));
   }
-  const std::string html = RenderReportHtml(GatherReport(c, UtcNow(), progress));
-  sessions::WriteFileAtomically(out, html, "report", {.overwrite = true, .keep_backup = false});
+  const ReportInput in = GatherReport(c, UtcNow(), progress);
+  // A file that appears at `out` while the report is made is not replaced (the write refuses).
+  sessions::WriteFileAtomically(out, RenderReportHtml(in), "report",
+                                {.overwrite = exists, .keep_backup = false});
+  return in.snapshot.summary.failure;
 }
 
 int RunFullWorkbench(const std::string& session_path) {
   ui::WorkbenchServices services;
   services.report = [](const sessions::Session& session, const hq::ChartSet& charts,
-                       const std::string& path, const std::string& out) {
+                       const std::string& path, const std::string& out, bool unsaved) {
     Case c;
-    c.label = path.empty() ? std::string("a new session (not saved)") : path;
+    c.label = path.empty() ? std::string("a new session (not saved)")
+                           : path + (unsaved ? " with unsaved changes (from the workbench)" : "");
     c.session_path = path;
     c.session = session;
     c.charts = charts;
@@ -236,13 +316,21 @@ void RegisterReportCommand(CLI::App& app, Runner& selected) {
   cmd->callback([&selected, o] {
     selected = [o] {
       struct stat st {};
-      if (!o->session.empty() && ::stat(o->session.c_str(), &st) != 0)
-        throw UsageError(fmt::format("Session file '{}' does not exist.", o->session));
+      if (!o->session.empty() && ::stat(o->session.c_str(), &st) != 0) {
+        throw UsageError(
+            errno == ENOENT
+                ? fmt::format("Session file '{}' does not exist.", o->session)
+                : fmt::format("Session file '{}': {}.", o->session, std::strerror(errno)));
+      }
       const Case c = LoadCaseForCommand(o->session);
       const std::string out = o->output.empty() ? ui::ReportPathFor(o->session) : o->output;
-      WriteReport(c, out, o->force, true);
+      const std::string failure = WriteReport(c, out, o->force, true);
       fmt::print("Wrote the report of {} to {}\n", c.label, out);
-      return kExitOk;
+      if (failure.empty()) return kExitOk;
+      // Written, and it says so on its first page; the exit code tells scripts, as eval's does.
+      fmt::print(stderr, "rotorhq: the design could not be evaluated ({}); the report says so.\n",
+                 failure);
+      return kExitNumerical;
     };
   });
 }

@@ -56,13 +56,30 @@ h = [r for r in s['history'] if r.get('accepted', True) and r.get('constraints')
 d = s['design']
 print(sum(1 for r in h if r['design'] != d))")
 
+# A design the model cannot trim: the report is written, says so, and shows no number as a value.
+python3 -c "
+import json; s = json.load(open('s.json'))
+s['aircraft']['fuselage']['gross_mass_kg'] = 60000.0
+json.dump(s, open('f.json', 'w'), indent=1)"
+"$exe" report --session f.json -o f.html >/dev/null 2>f.err
+rc=$?
+[ "$rc" = 3 ] || fail "the report of a design that cannot be trimmed exits $rc, not 3: $(cat f.err)"
+grep -q "could not be evaluated" f.err || fail "the failed evaluation is not said on stderr: $(cat f.err)"
+grep -q 'id="failure"' f.html || fail "the failed evaluation's page does not say so"
+"$exe" eval --json --session f.json >f-eval.json 2>/dev/null
+python3 "$check" numbers f.html f-eval.json || fail "the failed evaluation's page shows numbers as values"
+
 # 8. Bad input.
 echo "not a report" >notes.html
 usage_error "missing session" "does not exist" "$exe" report --session nothere.json -o x.html
 [ -e nothere.json ] && fail "a report of a missing session created it"
 usage_error "existing file" "not a rotorhq report" "$exe" report --session s.json -o notes.html
 [ "$(cat notes.html)" = "not a report" ] || fail "a refused report touched the existing file"
+sum_before=$(sha256sum s.json)
 usage_error "the session itself" "session file itself" "$exe" report --session s.json -o s.json
+[ "$(sha256sum s.json)" = "$sum_before" ] || fail "a refused report changed the session file"
+mkfifo pipe.html
+usage_error "a FIFO" "not a regular file" timeout 10 "$exe" report --session s.json -o pipe.html
 usage_error "a folder" "is a folder" "$exe" report --session s.json -o "$TMP"
 ok "again over its own report" "$exe" report --session s.json -o s.html
 ok "--force over another file" "$exe" report --session s.json -o notes.html --force
@@ -79,8 +96,8 @@ if [ -z "$browser" ]; then
   exit 0
 fi
 headless() {  # headless ARGS... URL: one Chromium run with its own profile, stderr to chromium.log
-  timeout 120 "$browser" --headless --no-sandbox --disable-gpu --hide-scrollbars --no-first-run --disable-dev-shm-usage \
-    --user-data-dir="$TMP/profile-$RANDOM" --enable-logging=stderr --v=0 "$@" 2>>chromium.log
+  timeout -k 10 120 "$browser" --headless --no-sandbox --disable-gpu --hide-scrollbars --no-first-run --disable-dev-shm-usage \
+    --user-data-dir="$(mktemp -d "$TMP/profile.XXXXXX")" --enable-logging=stderr --v=0 "$@" 2>>chromium.log
 }
 probe='<script>(function(){var c=[],s=[];document.querySelectorAll("svg.hq-chart").forEach(function(v){
 var a=v.querySelector(".plot-area").getBoundingClientRect(),p=v.querySelector(".hq-point"),r=null;

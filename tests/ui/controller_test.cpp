@@ -184,7 +184,8 @@ TEST(Controller, HWritesTheReportOfTheSessionAsItIsOnScreen) {
   testing::Bench b(NewDocument(), "",
                    testing::BenchSetup().Unavailable("no").Report(
                        [&](const sessions::Session& s, const hq::ChartSet& charts,
-                           const std::string& path, const std::string& out) {
+                           const std::string& path, const std::string& out, bool unsaved) {
+                         EXPECT_TRUE(unsaved);
                          EXPECT_TRUE(path.empty());
                          EXPECT_NO_THROW(charts.Get("roll-quickness-tat"));
                          reported = s.design;

@@ -32,9 +32,10 @@ namespace rotorhq::ui {
 /// `session_path`, "" when not saved yet) to `out`; throws std::exception with one sentence when it
 /// cannot (src/html_report.hpp's WriteReport: it never replaces a file that is not a report).
 /// Called on a thread of its own.
+/// `unsaved`: the session differs from its file (the report says so).
 using ReportWriter =
     std::function<void(const sessions::Session& session, const hq::ChartSet& charts,
-                       const std::string& session_path, const std::string& out)>;
+                       const std::string& session_path, const std::string& out, bool unsaved)>;
 
 /// Where the report of `session_path` goes by default: its name with .html
 /// ("rotorhq-report.html" for a session not saved yet).

@@ -249,6 +249,11 @@ void Controller::HandleKey(const Key& key) {
     case U'q':
     case kCtrlC:
       TakeOptimizerEvents();
+      if (TakeReport(), report_.valid()) {
+        Warn(fmt::format("the HTML report is still being written to '{}': quit when it is done.",
+                         report_path_));
+        return;
+      }
       if (wb_->modified())
         confirm_ = ConfirmKind::kQuit;
       else

@@ -28,14 +28,20 @@ void Controller::AskReport() {
 }
 
 void Controller::StartReport(const std::string& out) {
-  // The session as it is on screen (unsaved edits and history included), copied for the thread.
+  // The session as it is now (unsaved edits and history included; the chart points of its
+  // history in the view, so that they are not computed again), copied for the thread.
   sessions::Session session = wb_->document();
+  session.view = wb_->UiState(ViewJson());
   report_path_ = out;
   report_since_ = Now();
   report_ = std::async(std::launch::async,
                        [writer = services_.report, session = std::move(session), charts = charts_,
-                        path = wb_->path(), out] { writer(session, charts, path, out); });
-  Info(fmt::format("writing the HTML report to '{}'...", out));
+                        path = wb_->path(), out, unsaved = wb_->modified()] {
+                         writer(session, charts, path, out, unsaved);
+                       });
+  Info(fmt::format("writing the HTML report {}to '{}'...",
+                   view_.history_cursor ? "of the current design (not the entry shown) " : "",
+                   out));
 }
 
 bool Controller::TakeReport() {

@@ -390,6 +390,7 @@ Snapshot BuildSnapshot(const SnapshotSources& src) {
       r.name = d.id;
       r.short_name = ShortName(d.id);
       r.state = ConstraintState::kUnknown;
+      r.g = std::numeric_limits<double>::quiet_NaN();  // no value, not a 0 that reads as met
       r.cls = ClassOf(d, problem.settings.constraints);
       r.on = IsOn(d, problem.settings.constraints);
       s.constraints.push_back(r);

@@ -114,6 +114,22 @@ def numbers(dom, eval_json):
     # Constraint rows.
     by_name = {c["name"]: c for c in ev.get("constraints", [])}
     constraints = rows(els, "data-constraint")
+    if ev["status"] != "ok":
+        # Nothing may read as a value: every constraint without one, no chart point, no summary
+        # number.
+        for name, a in constraints.items():
+            if a.get("data-value"):
+                fail(f"constraint {name} has the value {a['data-value']} although the evaluation failed")
+        if any("hq-point" in el["attrs"].get("class", "").split() for el in els):
+            fail("a chart shows a point although the evaluation failed")
+        summ = [el["attrs"] for el in els if el["attrs"].get("id") == "summary"]
+        for key in ("data-objective", "data-control-effort", "data-violation"):
+            if summ and summ[0].get(key):
+                fail(f"summary {key} = {summ[0][key]} although the evaluation failed")
+        if not constraints:
+            fail("the failed evaluation's page lists no constraints (as unknown)")
+        print(f"numbers: the failed evaluation shows no value ({len(constraints)} constraints unknown)")
+        return
     if set(constraints) != set(by_name):
         fail(f"constraint rows {sorted(constraints)} differ from eval's {sorted(by_name)}")
     for name, a in constraints.items():
@@ -191,7 +207,9 @@ def probe(dom, eval_json):
         return
     p = json.loads(body[0]["attrs"]["data-probe"])
     ids = {c["id"] for c in p["charts"]}
-    if ids != set(ev.get("charts", {})):
+    if not ids:
+        fail("no chart is rendered")
+    if ev["status"] == "ok" and ids != set(ev.get("charts", {})):
         fail(f"rendered charts {sorted(ids)} differ from eval's {sorted(ev.get('charts', {}))}")
     for c in p["charts"]:
         area, pt = c["area"], c["point"]
@@ -199,7 +217,7 @@ def probe(dom, eval_json):
             fail(f"chart {c['id']} is rendered {c['svg']['w']} x {c['svg']['h']} px")
         if area["w"] < 150 or area["h"] < 100:
             fail(f"chart {c['id']}: plot area {area['w']} x {area['h']} px")
-        defined = ev["charts"].get(c["id"], {}).get("x") is not None
+        defined = (ev.get("charts", {}).get(c["id"]) or {}).get("x") is not None
         if defined and pt is None:
             fail(f"chart {c['id']}: eval has a point, the page draws none")
         if pt is not None:
@@ -225,6 +243,8 @@ def trail(dom, count):
             n[current] = 0
         if "trail-point" in a.get("class", "").split() and current:
             n[current] += 1
+    if count < 1 or not n:
+        fail(f"nothing to check: {count} accepted entries, {len(n)} charts")
     for cid, k in n.items():
         if k != count:
             fail(f"chart {cid}: {k} trail points, expected {count}")
@@ -284,7 +304,7 @@ def png(path, width):
                 total += 1
                 ink += min(line[x * bpp:x * bpp + 3]) < 200
         prev = line
-    if ink < 0.0005 * total:
+    if ink < 0.004 * total:
         fail(f"{path} is blank ({ink} of {total} sampled pixels are not white)")
     print(f"png: {path} {w} x {h}, {100.0 * ink / max(total, 1):.1f} % ink")
 
