@@ -264,7 +264,9 @@ void ChartsSection(std::string& o, const ReportInput& in) {
   }
   o += "</div>\n";
   o += "<p class=\"note\">Each chart: the Level 1, 2 and 3 regions (named in the chart, Level 3 "
-       "hatched), the design (● Level 1, ▲ Level 2, ■ Level 3, ◇ no Level), the trail of the "
+       "hatched; grey where the specification says nothing, left of the caps and beyond the "
+       "boundaries' ends), the design (● Level 1, ▲ Level 2, ■ Level 3, ◇ no Level), the trail of "
+       "the "
        "accepted history entries before it, and the perpendicular from the design to the Level 1 "
        "boundary whose length is the constraint value g of the paper's Eq. (3). The length is "
        "measured in the chart's scaled axes (each axis over its distance scale), so the "

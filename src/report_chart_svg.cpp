@@ -32,6 +32,29 @@ struct Frame {
   double py(double y) const { return kTop + kPlotH - (y - y0) / (y1 - y0) * kPlotH; }
 };
 
+// Where the chart says something, as the workbench draws it: a quickness chart from the leftmost
+// cap to the farthest last point in x, a bandwidth chart up to the largest last phase delay. Beyond
+// that the specification says nothing ("outside the chart", never a Level).
+struct Domain {
+  double start = -1e300, end = 1e300;  // in x (quickness) or y (bandwidth), SI
+  bool Outside(const hq::Chart& c, hq::ChartPoint p) const {
+    const double t = c.kind == hq::ChartKind::kQuickness ? p.x : p.y;
+    return t < start || t > end;
+  }
+};
+Domain DomainOf(const hq::Chart& c) {
+  const bool quick = c.kind == hq::ChartKind::kQuickness;
+  Domain d;
+  d.end = -1e300;
+  for (const hq::Boundary* b : {&c.level1, c.level2 ? &*c.level2 : nullptr}) {
+    if (!b || b->points.empty()) continue;
+    d.end = std::max(d.end, quick ? b->points.back().x : b->points.back().y);
+    if (quick)
+      d.start = d.start == -1e300 ? b->points.front().x : std::min(d.start, b->points.front().x);
+  }
+  return d;
+}
+
 // The chart's drawn range widened (with a 5 % margin) to hold every point shown.
 Frame FrameOf(const ui::ChartView& v) {
   const hq::Chart& c = v.chart;
@@ -87,12 +110,13 @@ std::string Polyline(const std::vector<hq::ChartPoint>& pts, const Frame& f) {
 // sampled point of that Level with the most samples of the same Level around it.
 std::optional<hq::ChartPoint> LabelPlace(const hq::Chart& c, const Frame& f, int level) {
   constexpr int kN = 24;
+  const Domain domain = DomainOf(c);
   std::vector<int> grid(kN * kN, 0);
   for (int i = 0; i < kN; ++i) {
     for (int j = 0; j < kN; ++j) {
       const hq::ChartPoint p{f.x0 + (i + 0.5) / kN * (f.x1 - f.x0),
                              f.y0 + (j + 0.5) / kN * (f.y1 - f.y0)};
-      grid[i * kN + j] = hq::Level(c, p).level;
+      grid[i * kN + j] = domain.Outside(c, p) ? -1 : hq::Level(c, p).level;
     }
   }
   int best = -1;
@@ -227,6 +251,30 @@ std::string ChartSvg(const ui::ChartView& v, const std::string& id) {
   out +=
       fmt::format("<polygon class=\"level-region\" data-level=\"1\" points=\"{}\" fill=\"{}\"/>\n",
                   BetterRegion(c, c.level1, f), kLevelFill[1]);
+  // Outside the chart: grey, named (the workbench's "off chart").
+  const Domain domain = DomainOf(c);
+  auto outside = [&](double X0, double Y0, double X1, double Y1) {
+    const double x = std::max(kLeft, std::min(X0, X1)), y = std::max(kTop, std::min(Y0, Y1));
+    const double w = std::min(kLeft + kPlotW, std::max(X0, X1)) - x;
+    const double h = std::min(kTop + kPlotH, std::max(Y0, Y1)) - y;
+    if (w < 1 || h < 1) return;
+    out += fmt::format(
+        "<rect class=\"outside-chart\" x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" "
+        "height=\"{:.2f}\" fill=\"#e4e4e4\"/>\n",
+        x, y, w, h);
+    if (w > 40 && h > 40) {
+      out += fmt::format(
+          "<text class=\"outside-label\" transform=\"translate({:.2f} {:.2f}) rotate({})\" "
+          "text-anchor=\"middle\" font-size=\"11\" fill=\"#555555\">outside the chart</text>\n",
+          x + w / 2, y + h / 2, h > w ? -90 : 0);
+    }
+  };
+  if (c.kind == hq::ChartKind::kQuickness) {
+    outside(f.px(f.x0), kTop, f.px(domain.start), kTop + kPlotH);
+    outside(f.px(domain.end), kTop, f.px(f.x1), kTop + kPlotH);
+  } else {
+    outside(kLeft, f.py(f.y1), kLeft + kPlotW, f.py(domain.end));
+  }
   // Grid lines and ticks.
   const std::vector<double> xt = svg::Ticks(f.x0 * xs, f.x1 * xs, false, 7);
   const std::vector<double> yt = svg::Ticks(f.y0 * ys, f.y1 * ys, false, 6);
