@@ -338,7 +338,7 @@ void RegisterEvalCommand(CLI::App& app, Runner& selected) {
     selected = [json, po, session] {
       const Case c = LoadCaseForCommand(*session);
       const Problem p = MakeProblem(c, *po);
-      const Evaluation ev = Evaluate(p, c.design());
+      const Evaluation ev = Evaluate(p, c.design(), EvaluateOptions::OnTheCores());
       if (*json) {
         Json j = EvaluationToJson(p, ev);
         j["case"] = c.label;

@@ -142,7 +142,7 @@ int RunGradient(const GradientCommandOptions& o, const ProblemOptions& po) {
       o.fit_weighting ? std::optional(ParseFitWeightingOrThrow(*o.fit_weighting)) : std::nullopt;
   const Case c = LoadCaseForCommand(o.session);
   const Problem p = MakeProblem(c, po);
-  const Evaluation base = Evaluate(p, c.design());
+  const Evaluation base = Evaluate(p, c.design(), EvaluateOptions::OnTheCores());
   if (!base.ok()) {
     fmt::print(stderr, "rotorhq: the baseline evaluation failed: {}\n", base.message);
     return kExitNumerical;

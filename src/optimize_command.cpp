@@ -256,7 +256,7 @@ int RunMaxMargin(const OptimizeOptions& o, const ProblemOptions& po) {
   // The design found, evaluated again at its margin: rotorhq's own check of the result.
   Problem at = p;
   at.settings.constraints.design_margin = r.max_margin;
-  const Evaluation ev = Evaluate(at, r.design);
+  const Evaluation ev = Evaluate(at, r.design, EvaluateOptions::OnTheCores());
   const bool checked = r.status == MarginSearchStatus::kOk && ev.ok() && ev.feasible;
   std::string saved;
   if (!o.no_save && !c.session_path.empty() && checked) {

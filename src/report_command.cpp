@@ -189,7 +189,7 @@ ReportInput GatherReport(const Case& c, const std::string& generated, bool progr
   if (progress) fmt::print(stderr, "rotorhq: evaluating the design...\n");
   Evaluation ev;
   try {
-    ev = Evaluate(*wb->problem(), c.design());
+    ev = Evaluate(*wb->problem(), c.design(), EvaluateOptions::OnTheCores());
   } catch (const std::invalid_argument& e) {
     throw UsageError(fmt::format("{}: the design cannot be evaluated: {}", c.label, e.what()));
   }

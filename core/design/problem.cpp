@@ -2,9 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <future>
 #include <numbers>
 #include <stdexcept>
 #include <utility>
@@ -381,6 +385,216 @@ ConstraintValue EvaluateConstraint(const ConstraintDefinition& d, const Problem&
   return c;
 }
 
+namespace {
+
+// How a manoeuvre of an evaluation ended.
+struct LegOutcome {
+  SimulationStatus status = SimulationStatus::kOk;
+  std::string message;  ///< one sentence, naming the manoeuvre, when status != kOk
+};
+
+// One manoeuvre of an evaluation: `run` simulates it (calling the given progress with the
+// manoeuvre's time and duration) and reads its results into the evaluation, `clear` takes them back
+// out (a manoeuvre after a failed one counts as not simulated, as when they run one after another).
+// `before` and `share`: its stages of the evaluation's progress.
+struct Leg {
+  Leg(double before_stages, double share_of_stages)
+      : before(before_stages), share(share_of_stages) {}
+  double before, share;
+  std::function<LegOutcome(const Progress&)> run;
+  std::function<void()> clear;
+};
+
+std::vector<Leg> ManeuverLegs(const Problem& problem, const ModelParameters& m, Evaluation& ev) {
+  const ProblemSettings& s = problem.settings;
+  auto simulate = [&m, &ev](const std::vector<StepInput>& inputs, SimulationOptions o,
+                            const Progress& progress, std::string_view what,
+                            SimulationResult& out) {
+    o.progress = progress;
+    out = SimulateNonlinear(m, ev.trim, inputs, o, &ev.linearization.closed_loop.A);
+    LegOutcome r;
+    r.status = out.status;
+    if (!out.ok()) r.message = fmt::format("{}: {}", what, out.message);
+    return r;
+  };
+  // Roll and pitch: the quickness manoeuvres (stages 3 and 4).
+  auto quickness_leg = [&, simulate](int axis, int attitude, ManeuverEvaluation& out,
+                                     ChartEvaluation& chart_out, const hq::Chart& chart) {
+    Leg leg(axis == kLateral ? 2 : 3, 1);
+    leg.run = [&, simulate, axis, attitude](const Progress& progress) {
+      SimulationOptions o = ManeuverSimulationOptions(s.maneuvers);
+      o.watch = QuicknessSignals(axis);
+      LegOutcome r =
+          simulate({ManeuverInput(s.maneuvers, axis)}, o, progress,
+                   axis == kLateral ? "roll manoeuvre" : "pitch manoeuvre", out.simulation);
+      if (r.status != SimulationStatus::kOk) return r;
+      const SimulationResult& sim = out.simulation;
+      out.quickness = hq::ComputeQuickness(sim.extrema[0], sim.extrema[1], ev.trim.state[attitude]);
+      out.control_effort = ManeuverControlEffort(sim, ev.trim, s.objective);
+      const auto& q = out.quickness;
+      if (q.quickness_per_s) {
+        chart_out = PlaceOnChart(chart, {q.delta_min_rad, *q.quickness_per_s});
+      } else {
+        chart_out = ChartEvaluation{};
+        chart_out.chart_id = chart.id;
+        chart_out.defined = false;
+        chart_out.note = q.notes.empty() ? "no attitude change" : q.notes.front();
+      }
+      return r;
+    };
+    leg.clear = [&out, &chart_out] {
+      out = ManeuverEvaluation{};
+      chart_out = ChartEvaluation{};
+    };
+    return leg;
+  };
+  std::vector<Leg> legs;
+  legs.push_back(quickness_leg(kLateral, kPhi, ev.roll, ev.roll_quickness,
+                               problem.charts.Get(s.constraints.roll_quickness_chart)));
+  legs.push_back(quickness_leg(kLongitudinal, kTheta, ev.pitch, ev.pitch_quickness,
+                               problem.charts.Get(s.constraints.pitch_quickness_chart)));
+
+  // Stage 5: the manoeuvres only some criteria read (the pedal pulse, the collective step).
+  unsigned extra = 0;
+  for (const ConstraintDefinition& d : problem.constraints) {
+    if (IsOn(d, s.constraints)) extra |= d.manoeuvres;  // a switched-off criterion needs none
+  }
+  if (extra & kYawPulse) {
+    Leg leg(4.0, 0.5);
+    leg.run = [&, simulate](const Progress& progress) {
+      SimulationOptions o = ManeuverSimulationOptions(s.maneuvers);
+      o.watch = QuicknessSignals(kPedal);
+      LegOutcome r =
+          simulate(YawPulseInputs(s.maneuvers), o, progress, "yaw pedal pulse", ev.yaw.simulation);
+      if (r.status != SimulationStatus::kOk) return r;
+      const SimulationResult& sim = ev.yaw.simulation;
+      ev.yaw.quickness = hq::ComputeQuickness(sim.extrema[0], sim.extrema[1], ev.trim.state[kPsi]);
+      if (const hq::Chart* chart = problem.charts.Find(s.constraints.yaw_quickness_chart)) {
+        const auto& q = ev.yaw.quickness;
+        if (q.quickness_per_s) {
+          ev.yaw_quickness = PlaceOnChart(*chart, {q.delta_min_rad, *q.quickness_per_s});
+        } else {
+          ev.yaw_quickness.chart_id = chart->id;
+          ev.yaw_quickness.note = q.notes.empty() ? "no heading change" : q.notes.front();
+        }
+      }
+      return r;
+    };
+    leg.clear = [&ev] {
+      ev.yaw = ManeuverEvaluation{};
+      ev.yaw_quickness = ChartEvaluation{};
+    };
+    legs.push_back(std::move(leg));
+  }
+  if (extra & kCollectiveStep) {
+    Leg leg(4.5, 0.5);
+    leg.run = [&, simulate](const Progress& progress) {
+      SimulationOptions o = ManeuverSimulationOptions(s.maneuvers);
+      o.duration_s = hq::HeaveFitOptions{}.fit_end_s;
+      LegOutcome r = simulate({StepInput{kCollective, s.maneuvers.collective_step_rad, 0.0, 0.0}},
+                              o, progress, "collective step", ev.heave_simulation);
+      if (r.status != SimulationStatus::kOk) return r;
+      try {
+        hq::HeaveFitOptions fo;
+        fo.delay_at_least_zero = true;
+        ev.heave = hq::FitHeightResponse(ev.heave_simulation.time_s,
+                                         HeightRate(ev.heave_simulation, ev.trim),
+                                         s.maneuvers.collective_step_rad, fo);
+      } catch (const std::invalid_argument& e) {
+        ev.heave = {};
+        ev.heave.status = hq::HeaveFitStatus::kInvalidData;
+        ev.heave.message = e.what();
+      }
+      return r;
+    };
+    leg.clear = [&ev] {
+      ev.heave_simulation = SimulationResult{};
+      ev.heave = hq::HeaveFit{};
+    };
+    legs.push_back(std::move(leg));
+  }
+  return legs;
+}
+
+// Runs the evaluation's manoeuvres and reads their results into `ev`: one after another on the
+// caller's thread, or, with options.threads >= 2, the 1st and 3rd on it and the 2nd and 4th on a
+// second thread (each manoeuvre depends only on the trim and the linearization, so the results are
+// the same bits). Progress is reported, and a cancellation noticed, on the caller's thread only.
+// The first manoeuvre, in order, that failed or was cancelled gives the status, and the ones after
+// it count as not simulated, as when they run one after another. False when the evaluation stops
+// there.
+bool RunManeuvers(const Problem& problem, const ModelParameters& m, const EvaluateOptions& options,
+                  Evaluation& ev) {
+  std::vector<Leg> legs = ManeuverLegs(problem, m, ev);
+  std::vector<LegOutcome> outcomes(legs.size());
+  std::vector<char> ran(legs.size(), 0);  // not vector<bool>: written from two threads
+  auto stage_progress = [&options](const Leg& leg) -> Progress {
+    return [&options, before = leg.before, share = leg.share](double t_s, double duration_s) {
+      return ReportProgress(options.progress,
+                            before + share * (duration_s > 0 ? t_s / duration_s : 0.0),
+                            kEvaluationStages);
+    };
+  };
+  if (options.threads <= 1 || legs.size() < 2) {
+    for (std::size_t i = 0; i < legs.size(); ++i) {
+      outcomes[i] = legs[i].run(stage_progress(legs[i]));
+      ran[i] = 1;
+      if (outcomes[i].status != SimulationStatus::kOk) break;
+    }
+  } else {
+    // The second thread only asks whether to stop: a cancellation the caller's thread noticed.
+    std::atomic<bool> stop{false};
+    const Progress until_stopped = [&stop](double, double) { return !stop.load(); };
+    std::future<void> second = std::async(std::launch::async, [&] {
+      for (std::size_t i = 1; i < legs.size() && !stop.load(); i += 2) {
+        outcomes[i] = legs[i].run(until_stopped);
+        ran[i] = 1;
+        if (outcomes[i].status != SimulationStatus::kOk) break;
+      }
+    });
+    try {
+      double done = 2.0;
+      for (std::size_t i = 0; i < legs.size(); i += 2) {
+        outcomes[i] = legs[i].run(stage_progress(legs[i]));
+        ran[i] = 1;
+        done = legs[i].before + legs[i].share;
+        if (outcomes[i].status != SimulationStatus::kOk) break;
+      }
+      if (std::any_of(outcomes.begin(), outcomes.end(),
+                      [](const LegOutcome& o) { return o.status == SimulationStatus::kCancelled; }))
+        stop = true;
+      // The caller's share is done: keep noticing a cancellation while the second thread works.
+      while (second.wait_for(std::chrono::milliseconds(10)) != std::future_status::ready) {
+        if (!ReportProgress(options.progress, done, kEvaluationStages)) stop = true;
+      }
+    } catch (...) {
+      stop = true;
+      second.wait();
+      throw;
+    }
+    second.get();  // rethrows what the second thread threw
+  }
+  for (std::size_t i = 0; i < legs.size(); ++i) {
+    const bool ok = ran[i] && outcomes[i].status == SimulationStatus::kOk;
+    if (ok) continue;
+    // Not run (the second thread stopped), cancelled or failed: the evaluation stops here.
+    if (!ran[i] || outcomes[i].status == SimulationStatus::kCancelled) {
+      ev.status = EvaluationStatus::kCancelled;
+      ev.message = "evaluation cancelled";
+    } else {
+      ev.status = EvaluationStatus::kSimulationFailed;
+      ev.message = outcomes[i].message;
+    }
+    for (std::size_t k = i + 1; k < legs.size(); ++k) legs[k].clear();
+    return false;
+  }
+  ev.pitch_due_to_roll = ManeuverCoupling(ev.roll.simulation, ev.trim, kPhi, kTheta);
+  ev.roll_due_to_pitch = ManeuverCoupling(ev.pitch.simulation, ev.trim, kTheta, kPhi);
+  return true;
+}
+
+}  // namespace
+
 Evaluation Evaluate(const Problem& problem, const Design& design, const EvaluateOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const ProblemSettings& s = problem.settings;
@@ -392,8 +606,6 @@ Evaluation Evaluate(const Problem& problem, const Design& design, const Evaluate
   for (const ConstraintDefinition& d : problem.constraints) {
     if (d.chart_setting) problem.charts.Get(ChartIdOf(d, s.constraints));
   }
-  const hq::Chart& roll_q = problem.charts.Get(s.constraints.roll_quickness_chart);
-  const hq::Chart& pitch_q = problem.charts.Get(s.constraints.pitch_quickness_chart);
   const hq::Chart& roll_bw = problem.charts.Get(s.constraints.roll_bandwidth_chart);
   const hq::Chart& pitch_bw = problem.charts.Get(s.constraints.pitch_bandwidth_chart);
 
@@ -442,118 +654,9 @@ Evaluation Evaluate(const Problem& problem, const Design& design, const Evaluate
     ev.yaw_bandwidth_chart = BandwidthChartPoint(*yaw_bw, ev.yaw_bandwidth);
   if (cancelled(2)) return finish();
 
-  // Moderate amplitude: the two nonlinear manoeuvres.
-  SimulationOptions so = ManeuverSimulationOptions(s.maneuvers);
-  struct Leg {
-    int axis, attitude, rate;
-    ManeuverEvaluation* out;
-    ChartEvaluation* chart_out;
-    const hq::Chart* chart;
-  };
-  for (const Leg& leg :
-       {Leg{kLateral, kPhi, kP, &ev.roll, &ev.roll_quickness, &roll_q},
-        Leg{kLongitudinal, kTheta, kQ, &ev.pitch, &ev.pitch_quickness, &pitch_q}}) {
-    so.watch = QuicknessSignals(leg.axis);
-    // The roll manoeuvre is stage 3, the pitch manoeuvre stage 4.
-    const double stages_before = leg.axis == kLateral ? 2 : 3;
-    so.progress = [&options, stages_before](double t_s, double duration_s) {
-      return ReportProgress(options.progress, stages_before + t_s / duration_s, kEvaluationStages);
-    };
-    leg.out->simulation =
-        SimulateNonlinear(m, ev.trim, {ManeuverInput(s.maneuvers, leg.axis)}, so, &cl.A);
-    const SimulationResult& r = leg.out->simulation;
-    if (r.status == SimulationStatus::kCancelled) {
-      ev.status = EvaluationStatus::kCancelled;
-      ev.message = "evaluation cancelled";
-      return finish();
-    }
-    if (!r.ok()) {
-      ev.status = EvaluationStatus::kSimulationFailed;
-      ev.message =
-          fmt::format("{} manoeuvre: {}", leg.axis == kLateral ? "roll" : "pitch", r.message);
-      return finish();
-    }
-    leg.out->quickness =
-        hq::ComputeQuickness(r.extrema[0], r.extrema[1], ev.trim.state[leg.attitude]);
-    leg.out->control_effort = ManeuverControlEffort(r, ev.trim, s.objective);
-    const auto& q = leg.out->quickness;
-    if (q.quickness_per_s) {
-      *leg.chart_out = PlaceOnChart(*leg.chart, {q.delta_min_rad, *q.quickness_per_s});
-    } else {
-      leg.chart_out->chart_id = leg.chart->id;
-      leg.chart_out->defined = false;
-      leg.chart_out->note = q.notes.empty() ? "no attitude change" : q.notes.front();
-    }
-  }
-
-  ev.pitch_due_to_roll = ManeuverCoupling(ev.roll.simulation, ev.trim, kPhi, kTheta);
-  ev.roll_due_to_pitch = ManeuverCoupling(ev.pitch.simulation, ev.trim, kTheta, kPhi);
-
-  // Stage 5: the manoeuvres only some criteria read (the pedal pulse, the collective step).
-  unsigned extra = 0;
-  for (const ConstraintDefinition& d : problem.constraints) {
-    if (IsOn(d, s.constraints)) extra |= d.manoeuvres;  // a switched-off criterion needs none
-  }
-  // One extra manoeuvre: `share` of stage 5 from `before` on; false when it failed or was cancelled
-  // (the status says which).
-  auto simulate_extra = [&](const std::vector<StepInput>& inputs, SimulationOptions o,
-                            double before, double share, std::string_view what,
-                            SimulationResult& out) {
-    o.progress = [&options, before, share](double t_s, double duration_s) {
-      return ReportProgress(options.progress, 4 + before + share * t_s / duration_s,
-                            kEvaluationStages);
-    };
-    out = SimulateNonlinear(m, ev.trim, inputs, o, &cl.A);
-    if (out.status == SimulationStatus::kCancelled) {
-      ev.status = EvaluationStatus::kCancelled;
-      ev.message = "evaluation cancelled";
-      return false;
-    }
-    if (!out.ok()) {
-      ev.status = EvaluationStatus::kSimulationFailed;
-      ev.message = fmt::format("{}: {}", what, out.message);
-      return false;
-    }
-    return true;
-  };
-  if (extra & kYawPulse) {
-    SimulationOptions o = ManeuverSimulationOptions(s.maneuvers);
-    o.watch = QuicknessSignals(kPedal);
-    if (!simulate_extra(YawPulseInputs(s.maneuvers), o, 0.0, 0.5, "yaw pedal pulse",
-                        ev.yaw.simulation)) {
-      return finish();
-    }
-    const SimulationResult& r = ev.yaw.simulation;
-    ev.yaw.quickness = hq::ComputeQuickness(r.extrema[0], r.extrema[1], ev.trim.state[kPsi]);
-    if (const hq::Chart* chart = problem.charts.Find(s.constraints.yaw_quickness_chart)) {
-      const auto& q = ev.yaw.quickness;
-      if (q.quickness_per_s) {
-        ev.yaw_quickness = PlaceOnChart(*chart, {q.delta_min_rad, *q.quickness_per_s});
-      } else {
-        ev.yaw_quickness.chart_id = chart->id;
-        ev.yaw_quickness.note = q.notes.empty() ? "no heading change" : q.notes.front();
-      }
-    }
-  }
-  if (extra & kCollectiveStep) {
-    SimulationOptions o = ManeuverSimulationOptions(s.maneuvers);
-    o.duration_s = hq::HeaveFitOptions{}.fit_end_s;
-    if (!simulate_extra({StepInput{kCollective, s.maneuvers.collective_step_rad, 0.0, 0.0}}, o, 0.5,
-                        0.5, "collective step", ev.heave_simulation)) {
-      return finish();
-    }
-    try {
-      hq::HeaveFitOptions fo;
-      fo.delay_at_least_zero = true;
-      ev.heave = hq::FitHeightResponse(ev.heave_simulation.time_s,
-                                       HeightRate(ev.heave_simulation, ev.trim),
-                                       s.maneuvers.collective_step_rad, fo);
-    } catch (const std::invalid_argument& e) {
-      ev.heave = {};
-      ev.heave.status = hq::HeaveFitStatus::kInvalidData;
-      ev.heave.message = e.what();
-    }
-  }
+  // Moderate amplitude: the nonlinear manoeuvres (RunManeuvers: one after another, or over two
+  // threads; the same results either way).
+  if (!RunManeuvers(problem, m, options, ev)) return finish();
   if (cancelled(5)) return finish();
 
   for (const ConstraintDefinition& d : problem.constraints)

@@ -195,7 +195,25 @@ struct EvaluateOptions {
   /// The closed-loop modes of a neighbouring design: the rotor groups follow them (continuation,
   /// modes.hpp); nullptr: identified at this design alone.
   const ModeSet* reference_modes = nullptr;
+  /// Threads for the nonlinear manoeuvres (roll, pitch, and the pedal pulse and collective step
+  /// when needed): 1 runs them one after another on the caller's thread; 2 or more runs half of them
+  /// on a second thread (an evaluation's wall time ~0.6x on two cores; the results are identical).
+  /// Callers that already spread evaluations over the cores (a gradient's perturbed designs, a
+  /// study's points) leave it at 1.
+  int threads = 1;
+  /// Options for an evaluation that is the only work in flight: threads = kEvaluationThreads.
+  static EvaluateOptions OnTheCores();
 };
+
+/// The threads of an evaluation that is the only work in flight (the optimizer's candidates, the
+/// workbench's, the commands'): the two cores rotorhq is built for.
+inline constexpr int kEvaluationThreads = 2;
+
+inline EvaluateOptions EvaluateOptions::OnTheCores() {
+  EvaluateOptions o;
+  o.threads = kEvaluationThreads;
+  return o;
+}
 
 /// One constraint's value from the shared stages of an evaluation (`stages`: a whole Evaluation, or
 /// the linearization products a gradient differences): the definition's function, with its id and

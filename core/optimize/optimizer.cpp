@@ -204,6 +204,7 @@ Optimizer::Optimizer(Problem problem, const Design& start, const OptimizerSettin
   }
   EvaluateOptions eo;
   eo.progress = CancelCheck();
+  eo.threads = kEvaluationThreads;
   current_ = std::make_unique<Evaluation>(Evaluate(problem_, start, eo));
   phase_ = ObjectivePhaseOf(*current_);
   summary_.phase = summary_.initial_phase = phase_;
@@ -563,6 +564,7 @@ std::optional<IterationRecord> Optimizer::Step() {
     // The candidate's rotor groups follow the current design's modes (continuation), the ones its
     // linearized constraints were built on.
     eo.reference_modes = &current_->closed_loop_modes;
+    eo.threads = kEvaluationThreads;
     auto next = std::make_unique<Evaluation>(Evaluate(problem_, *candidate, eo));
     ++summary_.function_evaluations;
     if (next->status == EvaluationStatus::kCancelled) {

@@ -84,6 +84,7 @@ void EvalWorker::Loop() {
     try {
       EvaluateOptions opts;
       opts.progress = [this](double, double) { return !cancel_.load(std::memory_order_relaxed); };
+      opts.threads = kEvaluationThreads;
       auto ev = std::make_shared<Evaluation>(Evaluate(*job.problem, job.design, opts));
       was_cancelled = ev->status == EvaluationStatus::kCancelled || cancel_;
       if (!was_cancelled && ev->ok() && overlay_) {

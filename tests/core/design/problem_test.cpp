@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -160,6 +161,64 @@ TEST(Problem, ProgressCountsTheStagesAndCancels) {
   EXPECT_EQ(cancelled.status, EvaluationStatus::kCancelled);
   EXPECT_GE(last, 2.5);
   EXPECT_LT(last, 3.0);
+}
+
+// With two threads the manoeuvres run half on a second thread: the evaluation is the same bits.
+TEST(Problem, TwoThreadsGiveTheSameEvaluation) {
+  const Problem p = testing::StandardProblem();  // with the pedal pulse and the collective step
+  Design d = DefaultDesign();
+  d[kRollPole] = 2.0;  // an infeasible design too: the same violations
+  for (const Design& design : {DefaultDesign(), d}) {
+    const Evaluation one = Evaluate(p, design);
+    const Evaluation two = Evaluate(p, design, EvaluateOptions::OnTheCores());
+    ASSERT_TRUE(one.ok() && two.ok()) << one.message << two.message;
+    ASSERT_EQ(one.constraints.size(), two.constraints.size());
+    for (std::size_t i = 0; i < one.constraints.size(); ++i) {
+      EXPECT_EQ(one.constraints[i].known, two.constraints[i].known) << one.constraints[i].name;
+      EXPECT_EQ(one.constraints[i].value, two.constraints[i].value) << one.constraints[i].name;
+    }
+    for (const auto& [a, b] : {std::pair{&one.roll, &two.roll}, std::pair{&one.pitch, &two.pitch},
+                               std::pair{&one.yaw, &two.yaw}}) {
+      EXPECT_EQ(a->simulation.states, b->simulation.states);
+      EXPECT_EQ(a->control_effort, b->control_effort);
+      EXPECT_EQ(a->quickness.quickness_per_s, b->quickness.quickness_per_s);
+    }
+    EXPECT_GT(one.yaw.simulation.states.rows(), 0);  // the pedal pulse ran
+    EXPECT_EQ(one.heave_simulation.states, two.heave_simulation.states);
+    EXPECT_GT(one.heave_simulation.states.rows(), 0);  // the collective step ran
+    EXPECT_EQ(one.control_effort, two.control_effort);
+    EXPECT_EQ(one.violation, two.violation);
+    EXPECT_EQ(one.feasible, two.feasible);
+    EXPECT_EQ(one.pitch_due_to_roll.ratio, two.pitch_due_to_roll.ratio);
+  }
+}
+
+// Two threads: progress still comes from the caller's thread, never backwards, and a cancellation
+// stops the second thread's manoeuvre too (the evaluation returns, cancelled).
+TEST(Problem, TwoThreadsReportProgressAndCancel) {
+  const std::thread::id caller = std::this_thread::get_id();
+  std::vector<double> calls;
+  bool other_thread = false;
+  EvaluateOptions eo;
+  eo.threads = 2;
+  eo.progress = [&](double done, double) {
+    other_thread = other_thread || std::this_thread::get_id() != caller;
+    calls.push_back(done);
+    return true;
+  };
+  const Evaluation ev = Evaluate(DefaultProblem(), DefaultDesign(), eo);
+  ASSERT_TRUE(ev.ok()) << ev.message;
+  EXPECT_FALSE(other_thread);
+  ASSERT_GT(calls.size(), 3u);
+  EXPECT_NEAR(calls.back(), kEvaluationStages, 1e-9);
+  for (std::size_t i = 1; i < calls.size(); ++i) EXPECT_GE(calls[i], calls[i - 1]);
+  for (const double stop_at : {2.5, 4.2}) {
+    eo.progress = [stop_at](double done, double) { return done < stop_at; };
+    const Evaluation cancelled = Evaluate(DefaultProblem(), DefaultDesign(), eo);
+    EXPECT_EQ(cancelled.status, EvaluationStatus::kCancelled) << stop_at;
+    EXPECT_EQ(cancelled.message, "evaluation cancelled");
+    EXPECT_TRUE(cancelled.constraints.empty());
+  }
 }
 
 TEST(Problem, UnknownChartIsAnError) {
