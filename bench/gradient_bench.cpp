@@ -106,12 +106,20 @@ BENCHMARK(BM_WholeGradient)
     ->Iterations(3);
 
 // One full evaluation of the default design (trim, linearization, modes, both manoeuvres, every
-// constraint): the unit the exact gradient's cost is compared with.
+// constraint): the unit the exact gradient's cost is compared with. Arg: EvaluateOptions::threads
+// (1: the manoeuvres one after another; 2: over two threads, as the optimizer's candidates).
 void BM_FullEvaluation(benchmark::State& state) {
   const auto& s = S();
-  for (auto _ : state) benchmark::DoNotOptimize(Evaluate(s.problem, s.base.design));
+  EvaluateOptions eo;
+  eo.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(Evaluate(s.problem, s.base.design, eo));
 }
-BENCHMARK(BM_FullEvaluation)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_FullEvaluation)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
 
 // The exact gradients of every linearization constraint (bandwidth, phase delay, stability,
 // attitude hold) for all 10 variables: the trim sensitivities (argument 1) or not (0, as the

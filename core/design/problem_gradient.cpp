@@ -212,9 +212,12 @@ namespace {
 // linearization rows and the linearized effort; its manoeuvres for `full` and the nonlinear
 // effort; its full evaluation for the criteria differenced that way), and both designs of
 // `full-central`'s axes. The rows `exact_rows` need none; a fallback found later asks for its own.
+// With `quickness_only`, only what the quickness gradients use (computed first, so that their CPU
+// time is theirs alone, as when every perturbed design was computed on first use).
 std::vector<PerturbationNeed> PerturbationNeeds(const PerturbationSet& set, GradientMethod roll,
                                                 GradientMethod pitch, EffortGradient effort,
-                                                const std::vector<std::size_t>& exact_rows) {
+                                                const std::vector<std::size_t>& exact_rows,
+                                                bool quickness_only) {
   const Problem& problem = set.problem();
   const ConstraintRegistry& registry = problem.constraints;
   bool linearization = false, full_evaluation = false;
@@ -229,13 +232,16 @@ std::vector<PerturbationNeed> PerturbationNeeds(const PerturbationSet& set, Grad
       else if (m != GradientMethod::kExact) linearization = true;
       continue;
     }
+    if (quickness_only) continue;
     if (std::find(exact_rows.begin(), exact_rows.end(), j) != exact_rows.end()) continue;
     if (d.gradient == ConstraintGradientPath::kFullEvaluation) full_evaluation = true;
     else linearization = true;
   }
   const bool exact_effort = effort == EffortGradient::kNonlinear && roll == GradientMethod::kExact &&
                             pitch == GradientMethod::kExact;
-  if (!exact_effort && effort == EffortGradient::kNonlinear) {
+  if (quickness_only) {
+    // the effort's perturbed designs come with the other rows'
+  } else if (!exact_effort && effort == EffortGradient::kNonlinear) {
     forward_runs.push_back(kLateral);
     forward_runs.push_back(kLongitudinal);
   } else if (!exact_effort) {
@@ -297,7 +303,7 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
   for (std::size_t j : exact_rows)
     if (is_chart(j)) exact_axes.push_back(registry[j].axis);
   if (exact_axes.size() > 1) set.PrefetchSensitivityRuns(exact_axes);
-  set.Prefetch(PerturbationNeeds(set, roll_method, pitch_method, effort, exact_rows));
+  set.Prefetch(PerturbationNeeds(set, roll_method, pitch_method, effort, exact_rows, true));
   for (const ConstraintDefinition& d : registry) {
     if (d.gradient != ConstraintGradientPath::kQuickness || !IsOptimized(set.problem(), d))
       continue;
@@ -324,6 +330,8 @@ ProblemGradient ComputeProblemGradient(PerturbationSet& set, GradientMethod roll
     auto& row = pg.constraints[registry.IndexOf(q.constraint)];
     for (const auto& c : q.components) row[static_cast<std::size_t>(c.variable)] = c.value;
   }
+  // The other rows' and the effort's perturbed designs, over two threads.
+  set.Prefetch(PerturbationNeeds(set, roll_method, pitch_method, effort, exact_rows, false));
   // With the exact method on both axes the nonlinear effort's gradient comes from the same
   // sensitivity runs (no perturbed manoeuvre at all).
   const bool exact_effort = effort == EffortGradient::kNonlinear && both_exact;
