@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -183,6 +184,15 @@ std::optional<LockHolder> ReadLockHolder(const std::string& session_path) {
   const std::string text = ReadFd(fd);
   ::close(fd);
   return ParseHolder(text);
+}
+
+std::optional<LockHolder> RunningLockHolder(const std::string& session_path) {
+  std::optional<LockHolder> h = ReadLockHolder(session_path);
+  if (!h || h->pid <= 0) return std::nullopt;
+  if (h->host != HostName()) return h;
+  // kill(pid, 0) delivers nothing: it only asks whether the process exists (EPERM: it does).
+  if (::kill(static_cast<pid_t>(h->pid), 0) == 0 || errno == EPERM) return h;
+  return std::nullopt;
 }
 
 std::string LockedMessage(const std::string& session_path,

@@ -75,6 +75,12 @@ struct LockAttempt {
 /// Reads the holder named in FILE.lock (nullopt when there is none or it cannot be read).
 std::optional<LockHolder> ReadLockHolder(const std::string& session_path);
 
+/// The holder named in FILE.lock while that process still runs (a program that has the session open
+/// now, whose journal holds its unsaved work): nullopt when there is no lock file, or its process
+/// on this host has ended (a crash's lock). A holder on another host cannot be checked and is
+/// returned. Only reads: the lock is neither taken nor removed.
+std::optional<LockHolder> RunningLockHolder(const std::string& session_path);
+
 /// "Session file 's.json' is in use by pid 4711 on host lab-3 (rotorhq tui), since ...; ..."
 std::string LockedMessage(const std::string& session_path, const std::optional<LockHolder>& holder);
 /// "Session file 's.json' was locked by pid 4711 ... which is no longer running; the lock was taken

@@ -298,7 +298,11 @@ void ConstraintsSection(std::string& o, const ReportInput& in) {
         r.on && r.cls != ConstraintClass::kCheckOnly ? r.gradient : std::string("–");
     if (!r.fallback.empty()) detail += (detail.empty() ? "" : "; ") + ("fallback: " + r.fallback);
     std::string margin = r.margins;
-    if (margin.empty() && std::isfinite(r.g)) margin = fmt::format("{:+.4g}{}", -r.g, unit);
+    if (r.undefined_point) {
+      margin = "n/a";  // g = +1 is the penalty of a metric with no point on the chart
+    } else if (margin.empty() && std::isfinite(r.g)) {
+      margin = fmt::format("{:+.4g}{}", -r.g, unit);
+    }
     o += fmt::format(
         "<tr class=\"{}\" data-constraint=\"{}\" data-value=\"{}\" data-level=\"{}\" "
         "data-class=\"{}\" data-on=\"{}\">{}<th scope=\"row\">{}</th>{}{}{}{}{}{}{}</tr>\n",

@@ -9,6 +9,7 @@
 #include "core/design/problem.hpp"
 #include "sessions/journal.hpp"
 #include "sessions/session_file.hpp"
+#include "sessions/session_lock.hpp"
 #include "src/case.hpp"
 #include "src/cli_common.hpp"
 #include "src/report.hpp"
@@ -148,7 +149,16 @@ int RunShow(const SessionOptions& o) {
   RequirePath(o);
   const sessions::LoadedSession loaded = sessions::LoadSession(o.path);
   PrintWarnings(loaded);
-  for (const std::string& n : loaded.notices) fmt::print(stderr, "rotorhq: {}\n", n);
+  if (const auto holder = sessions::RunningLockHolder(o.path)) {
+    // Its journal is that program's unsaved work, not a crash's to recover.
+    fmt::print(stderr,
+               "rotorhq: '{}' is open in {}; shown with that program's unsaved work from its "
+               "journal{}, which is not in the file until it saves.\n",
+               o.path, holder->pid != 0 ? holder->Describe() : "another program",
+               loaded.replayed_records || loaded.state_recovered ? "" : " (none yet)");
+  } else {
+    for (const std::string& n : loaded.notices) fmt::print(stderr, "rotorhq: {}\n", n);
+  }
   if (o.json) {
     fmt::print("{}", sessions::SerializeSession(loaded.session));
     return kExitOk;

@@ -309,10 +309,14 @@ ConstraintValue ChartConstraint(const ChartEvaluation& e, const hq::Chart& chart
   ConstraintValue c;
   c.chart_id = e.chart_id;
   if (!e.defined) {
-    // An undefined metric cannot be placed on the chart: reported as a violation of one chart unit.
+    // An undefined metric cannot be placed on the chart: reported as a violation of one chart unit
+    // (a penalty, which the detail says, so that g = +1 is not read as a distance).
     c.value = 1.0;
     c.feasible = false;
-    c.detail = e.note;
+    c.detail = fmt::format(
+        "{}{}no point on the chart: counted as violated, g = +1 (a penalty, "
+        "not a distance)",
+        e.note, e.note.empty() ? "" : "; ");
     return c;
   }
   c.value = e.distance.g;

@@ -92,6 +92,10 @@ wait_for 'rotorhq exited with 0' 10 || fail "the read-only view did not quit"
 out=$("$exe" optimize --session "$s" --max-iter 1 --quiet 2>&1); rc=$?
 [ "$rc" = 2 ] || fail "optimize --session ran while a workbench holds the session (exit $rc): $out"
 echo "$out" | grep -q "in use by pid $pid_a" || fail "optimize did not name the holder: $out"
+# session show names the workbench that has it open, and recovers nothing (no crash happened).
+out=$("$exe" session show --session "$s" 2>&1 >/dev/null) || fail "session show of an open session: $out"
+echo "$out" | grep -q "is open in pid $pid_a" || fail "session show did not say who has it open: $out"
+echo "$out" | grep -q "Recovered" && fail "session show of an open session spoke of recovery: $out"
 win=a
 kill -KILL "$pid_a"
 wait_for 'rotorhq exited with 137' 10 || fail "the first workbench was not killed"

@@ -103,6 +103,27 @@ TEST(SessionLock, OneHolderWithinAProcessTooAndReleaseRemovesTheFile) {
   EXPECT_FALSE(again.stale);
 }
 
+// RunningLockHolder tells a session another program has open now from a crash's lock, without
+// taking or removing the lock.
+TEST(SessionLock, ARunningHolderIsToldFromACrashedOne) {
+  TempDir dir;
+  const std::string path = dir / "s.json";
+  EXPECT_FALSE(RunningLockHolder(path));  // no lock file
+  Holder child(path);
+  const auto running = RunningLockHolder(path);
+  ASSERT_TRUE(running);
+  EXPECT_EQ(running->pid, child.pid);
+  EXPECT_EQ(running->program, "rotorhq optimize");
+  EXPECT_FALSE(SessionLock::TryAcquire(path, "rotorhq tui").lock.held());  // still the child's
+  child.Kill();
+  ASSERT_TRUE(std::filesystem::exists(LockPath(path)));
+  EXPECT_FALSE(RunningLockHolder(path));                 // its process has ended
+  EXPECT_TRUE(std::filesystem::exists(LockPath(path)));  // and the lock is left as it was
+  LockAttempt next = SessionLock::TryAcquire(path, "rotorhq tui");
+  ASSERT_TRUE(next.stale);  // the next opener still reports the crash
+  EXPECT_EQ(next.stale->pid, running->pid);
+}
+
 TEST(SessionLock, NoLockInAMissingFolderIsOneSentence) {
   TempDir dir;
   const std::string path = dir / "missing/s.json";

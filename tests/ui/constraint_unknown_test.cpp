@@ -89,6 +89,40 @@ TEST(ConstraintUnknown, PanelShowsItAsUnknownAndKeepsItInView) {
   }
 }
 
+// A chart constraint whose metric is undefined (no point on the chart) counts as violated with the
+// penalty g = +1: the row says "undefined", shows no margin ("n/a", not -1.000) and its detail says
+// that +1 is a penalty, not a distance.
+TEST(ConstraintUnknown, AnUndefinedChartPointShowsNoMargin) {
+  Evaluation ev = *testing::DefaultEvaluation();
+  Problem p;
+  p.charts = testing::BuiltInCharts();
+  ev.roll_quickness.defined = false;
+  ev.roll_quickness.note = "no attitude change";
+  const std::size_t i = DefaultConstraints().IndexOf(kRollQuickness);
+  ev.constraints[i] = EvaluateConstraint(DefaultConstraints()[i], p, ev);
+  const ConstraintValue& c = ev.constraints[i];
+  EXPECT_TRUE(c.known);
+  EXPECT_FALSE(c.feasible);
+  EXPECT_EQ(c.value, 1.0);
+  EXPECT_NE(c.detail.find("no attitude change; no point on the chart"), std::string::npos)
+      << c.detail;
+  EXPECT_NE(c.detail.find("a penalty, not a distance"), std::string::npos) << c.detail;
+  const auto rows = ConstraintRows(p, ev, OptimizerSettings{});
+  const ConstraintRow& r = rows[i];
+  EXPECT_TRUE(r.undefined_point);
+  EXPECT_EQ(r.value_text, "undefined");
+  EXPECT_EQ(r.state, ConstraintState::kViolated);
+  EXPECT_FALSE(rows[DefaultConstraints().IndexOf(kPitchQuickness)].undefined_point);
+  Snapshot s = testing::SyntheticSnapshot();
+  s.constraints = rows;
+  s.status.out_of_date = false;
+  const std::string text = RenderPanel(PanelId::kConstraints, s, {120, 30}, Frame::kBox).ToText();
+  const std::string row = LastLineWith(text, "roll quick");
+  ASSERT_FALSE(row.empty()) << text;
+  EXPECT_NE(row.find("n/a"), std::string::npos) << row;
+  EXPECT_EQ(row.find("1.000"), std::string::npos) << row;
+}
+
 // A quickness gradient that fell back from its low-order method to `full` in the step to the design
 // shown: the row's gradient column says "full*" and its detail the reason; other rows, and rows of
 // a record without fallbacks, are as before.

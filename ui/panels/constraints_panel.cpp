@@ -274,8 +274,11 @@ void DrawConstraintsPanel(const Snapshot& s, CellView view, Frame frame) {
     cell(Disp(long_names ? c.name : c.short_name, uni), w_name, false, text);
     if (w_value) cell(Disp(c.value_text, uni), w_value, true, th.dim);
     const bool known = c.state != ConstraintState::kUnknown;
-    const std::string both_text = cols.margin == MarginForm::kBothLong ? c.margins : c.margins_short;
-    const std::string margin_text = !known                              ? std::string()
+    const std::string both_text =
+        cols.margin == MarginForm::kBothLong ? c.margins : c.margins_short;
+    // An undefined chart point has no margin: its g = +1 is a penalty (the detail says so).
+    const std::string margin_text = !known                               ? std::string()
+                                    : c.undefined_point                  ? std::string("n/a")
                                     : cols.margin == MarginForm::kSingle ? FormatFixed(-c.g, 3)
                                     : both_text.empty()                  ? FormatFixed(-c.g, 3)
                                                                          : both_text;

@@ -72,6 +72,9 @@ struct ConstraintRow {
   /// constraints in 1/s); empty when the margin is 0 or the value unknown.
   std::string margins;
   std::string margins_short;
+  /// A chart constraint whose metric is undefined (no point on the chart): g = +1 is the penalty
+  /// that counts it as violated, not a distance, so no margin is shown.
+  bool undefined_point = false;
   std::optional<int> level;  ///< ADS-33 level of chart constraints
   std::string gradient;      ///< how its gradient is computed, e.g. "tf3", "fd"
   std::string detail;  ///< physical values: "(19.7 deg, 2.93 1/s)", the mode's eigenvalue, ...
