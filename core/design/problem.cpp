@@ -558,11 +558,10 @@ bool RunManeuvers(const Problem& problem, const ModelParameters& m, const Evalua
         outcomes[i] = legs[i].run(stage_progress(legs[i]));
         ran[i] = 1;
         done = legs[i].before + legs[i].share;
+        // (This thread reads only its own outcomes: the second thread writes the others.)
+        if (outcomes[i].status == SimulationStatus::kCancelled) stop = true;
         if (outcomes[i].status != SimulationStatus::kOk) break;
       }
-      if (std::any_of(outcomes.begin(), outcomes.end(),
-                      [](const LegOutcome& o) { return o.status == SimulationStatus::kCancelled; }))
-        stop = true;
       // The caller's share is done: keep noticing a cancellation while the second thread works.
       while (second.wait_for(std::chrono::milliseconds(10)) != std::future_status::ready) {
         if (!ReportProgress(options.progress, done, kEvaluationStages)) stop = true;
