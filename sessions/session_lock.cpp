@@ -189,7 +189,7 @@ std::optional<LockHolder> ReadLockHolder(const std::string& session_path) {
 std::optional<LockHolder> RunningLockHolder(const std::string& session_path) {
   std::optional<LockHolder> h = ReadLockHolder(session_path);
   if (!h || h->pid <= 0) return std::nullopt;
-  if (h->host != HostName()) return h;
+  if (!h->host.empty() && h->host != HostName()) return h;  // cannot be checked from here
   // kill(pid, 0) delivers nothing: it only asks whether the process exists (EPERM: it does).
   if (::kill(static_cast<pid_t>(h->pid), 0) == 0 || errno == EPERM) return h;
   return std::nullopt;

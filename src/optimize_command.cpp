@@ -56,6 +56,7 @@ Json OptimizationToJson(const Optimizer& opt) {
   j["gradient_wall_time_s"] = s.gradient_wall_s;
   j["gradient_cpu_time_s"] = s.gradient_cpu_s;
   j["quickness_gradient_cpu_time_s"] = s.quickness_gradient_cpu_s;
+  j["evaluation_worker_cpu_time_s"] = s.evaluation_worker_cpu_s;
   j["algorithm"] = std::string(ToString(opt.settings().algorithm));
   j["gradients"] = std::string(ToString(opt.settings().roll_quickness_gradient));
   j["fit_weighting"] = std::string(ToString(opt.settings().fit_weighting));

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 
 #include <memory>
+#include <optional>
 #include <numbers>
 
 #include "core/design/problem.hpp"
@@ -149,15 +150,19 @@ int RunShow(const SessionOptions& o) {
   RequirePath(o);
   const sessions::LoadedSession loaded = sessions::LoadSession(o.path);
   PrintWarnings(loaded);
-  if (const auto holder = sessions::RunningLockHolder(o.path)) {
+  const std::optional<sessions::LockHolder> holder = sessions::RunningLockHolder(o.path);
+  if (holder) {
     // Its journal is that program's unsaved work, not a crash's to recover.
     fmt::print(stderr,
                "rotorhq: '{}' is open in {}; shown with that program's unsaved work from its "
                "journal{}, which is not in the file until it saves.\n",
                o.path, holder->pid != 0 ? holder->Describe() : "another program",
                loaded.replayed_records || loaded.state_recovered ? "" : " (none yet)");
-  } else {
-    for (const std::string& n : loaded.notices) fmt::print(stderr, "rotorhq: {}\n", n);
+  }
+  for (const std::string& n : loaded.notices) {
+    // (With a running holder the recovery notices would speak of a crash that did not happen.)
+    if (holder && n.starts_with("Recovered")) continue;
+    fmt::print(stderr, "rotorhq: {}\n", n);
   }
   if (o.json) {
     fmt::print("{}", sessions::SerializeSession(loaded.session));

@@ -15,6 +15,7 @@
 
 #include "core/analysis/frequency_response.hpp"
 #include "core/design/design_model.hpp"
+#include "core/model/parallel_for.hpp"
 #include "core/model/units.hpp"
 
 namespace rotorhq {
@@ -546,11 +547,13 @@ bool RunManeuvers(const Problem& problem, const ModelParameters& m, const Evalua
     std::atomic<bool> stop{false};
     const Progress until_stopped = [&stop](double, double) { return !stop.load(); };
     std::future<void> second = std::async(std::launch::async, [&] {
+      const double c0 = ThreadCpuSeconds();
       for (std::size_t i = 1; i < legs.size() && !stop.load(); i += 2) {
         outcomes[i] = legs[i].run(until_stopped);
         ran[i] = 1;
         if (outcomes[i].status != SimulationStatus::kOk) break;
       }
+      ev.worker_cpu_seconds = ThreadCpuSeconds() - c0;  // read after second.get()
     });
     try {
       double done = 2.0;
@@ -573,9 +576,14 @@ bool RunManeuvers(const Problem& problem, const ModelParameters& m, const Evalua
     }
     second.get();  // rethrows what the second thread threw
   }
+  auto couplings = [&ev] {
+    ev.pitch_due_to_roll = ManeuverCoupling(ev.roll.simulation, ev.trim, kPhi, kTheta);
+    ev.roll_due_to_pitch = ManeuverCoupling(ev.pitch.simulation, ev.trim, kTheta, kPhi);
+  };
   for (std::size_t i = 0; i < legs.size(); ++i) {
     const bool ok = ran[i] && outcomes[i].status == SimulationStatus::kOk;
     if (ok) continue;
+    if (i >= 2) couplings();  // roll and pitch (legs 0 and 1) are in: their couplings, as before
     // Not run (the second thread stopped), cancelled or failed: the evaluation stops here.
     if (!ran[i] || outcomes[i].status == SimulationStatus::kCancelled) {
       ev.status = EvaluationStatus::kCancelled;
@@ -587,8 +595,7 @@ bool RunManeuvers(const Problem& problem, const ModelParameters& m, const Evalua
     for (std::size_t k = i + 1; k < legs.size(); ++k) legs[k].clear();
     return false;
   }
-  ev.pitch_due_to_roll = ManeuverCoupling(ev.roll.simulation, ev.trim, kPhi, kTheta);
-  ev.roll_due_to_pitch = ManeuverCoupling(ev.pitch.simulation, ev.trim, kTheta, kPhi);
+  couplings();
   return true;
 }
 

@@ -179,6 +179,9 @@ struct Evaluation {
   /// The objective of `phase`: the hard violation, the soft violation, or goal().
   double objective(ObjectivePhase phase) const;
   double seconds = 0;  ///< wall time of the evaluation
+  /// CPU time of the second thread of its manoeuvres (EvaluateOptions::threads >= 2; else 0): the
+  /// caller's thread's CPU time does not include it.
+  double worker_cpu_seconds = 0;
   bool ok() const { return status == EvaluationStatus::kOk; }
 };
 

@@ -209,6 +209,7 @@ Optimizer::Optimizer(Problem problem, const Design& start, const OptimizerSettin
   phase_ = ObjectivePhaseOf(*current_);
   summary_.phase = summary_.initial_phase = phase_;
   summary_.function_evaluations = 1;
+  summary_.evaluation_worker_cpu_s = current_->worker_cpu_seconds;
   summary_.initial_feasible = current_->feasible;
   summary_.initial_objective = current_->objective();
   summary_.initial_control_effort = current_->control_effort;
@@ -567,6 +568,7 @@ std::optional<IterationRecord> Optimizer::Step() {
     eo.threads = kEvaluationThreads;
     auto next = std::make_unique<Evaluation>(Evaluate(problem_, *candidate, eo));
     ++summary_.function_evaluations;
+    summary_.evaluation_worker_cpu_s += next->worker_cpu_seconds;
     if (next->status == EvaluationStatus::kCancelled) {
       Finish(OptimizerStatus::kCancelled, "stopped by the user");
       return std::nullopt;

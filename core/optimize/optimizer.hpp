@@ -100,6 +100,9 @@ struct OptimizerSummary {
   double quickness_gradient_cpu_s = 0;
   /// Of gradient_cpu_s, the part on threads other than the stepping thread.
   double gradient_worker_cpu_s = 0;
+  /// CPU time of the evaluations' second threads (their manoeuvres over two threads), not in the
+  /// stepping thread's CPU time.
+  double evaluation_worker_cpu_s = 0;
   /// e.g. "converged after 12 iterations: effort 18.86 -> 7.12 deg^2 s, feasible".
   std::string OneLine() const;
 };

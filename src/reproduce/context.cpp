@@ -120,7 +120,10 @@ void Context::Write(const std::string& name, const std::string& text) {
 void Context::Advance(OptimizationRun& r, int iterations) {
   const auto w0 = std::chrono::steady_clock::now();
   const double c0 = ThreadCpuSeconds();
-  const double worker0 = r.optimizer ? r.optimizer->summary().gradient_worker_cpu_s : 0.0;
+  auto worker_cpu = [](const Optimizer& o) {
+    return o.summary().gradient_worker_cpu_s + o.summary().evaluation_worker_cpu_s;
+  };
+  const double worker0 = r.optimizer ? worker_cpu(*r.optimizer) : 0.0;
   if (!r.optimizer) {
     r.optimizer = std::make_unique<Optimizer>(problem, the_case.design(), SettingsFor(r.method));
   }
@@ -133,8 +136,8 @@ void Context::Advance(OptimizationRun& r, int iterations) {
                          rec->feasible ? "feasible" : "infeasible"));
   }
   r.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-  // The stepping thread's CPU time and that of the threads its gradients started.
-  r.cpu_s += ThreadCpuSeconds() - c0 + (opt.summary().gradient_worker_cpu_s - worker0);
+  // The stepping thread's CPU time and that of the threads its gradients and evaluations started.
+  r.cpu_s += ThreadCpuSeconds() - c0 + (worker_cpu(opt) - worker0);
 }
 
 }  // namespace rotorhq::cli::reproduce

@@ -204,7 +204,7 @@ std::vector<ConstraintRow> ConstraintRows(const Problem& problem, const Evaluati
       const ChartEvaluation* found = FindChartEvaluation(problem, ev, c.name);
       if (!found || !found->defined) {
         r.value_text = "undefined";
-        r.undefined_point = c.on && c.known;
+        r.undefined_point = r.on && c.on && c.known;
       } else {
         const ChartEvaluation& ce = *found;
         const hq::Chart& chart = problem.charts.Get(ce.chart_id);

@@ -187,6 +187,8 @@ TEST(Problem, TwoThreadsGiveTheSameEvaluation) {
     EXPECT_EQ(one.heave_simulation.states, two.heave_simulation.states);
     EXPECT_GT(one.heave_simulation.states.rows(), 0);  // the collective step ran
     EXPECT_EQ(one.control_effort, two.control_effort);
+    EXPECT_EQ(one.worker_cpu_seconds, 0.0);  // one thread: all of it on the caller's
+    EXPECT_GT(two.worker_cpu_seconds, 0.0);  // the second thread's manoeuvres are counted
     EXPECT_EQ(one.violation, two.violation);
     EXPECT_EQ(one.feasible, two.feasible);
     EXPECT_EQ(one.pitch_due_to_roll.ratio, two.pitch_due_to_roll.ratio);
