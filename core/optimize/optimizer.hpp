@@ -88,6 +88,9 @@ struct OptimizerSummary {
   bool final_feasible = false;                          ///< checked by rotorhq's own evaluation
   ObjectivePhase phase = ObjectivePhase::kFeasibility;  ///< the phase the run is (or ended) in
   ObjectivePhase initial_phase = ObjectivePhase::kFeasibility;  ///< the starting design's
+  /// CPU time of the evaluations' second threads (their manoeuvres over two threads), not in the
+  /// stepping thread's CPU time.
+  double evaluation_worker_cpu_s = 0;
   /// The soft constraints the soft phase could not meet (SoftUnmetText when it gave up), "" if
   /// none: the objective was minimized with them held no worse.
   std::string soft_unmet;
@@ -100,9 +103,6 @@ struct OptimizerSummary {
   double quickness_gradient_cpu_s = 0;
   /// Of gradient_cpu_s, the part on threads other than the stepping thread.
   double gradient_worker_cpu_s = 0;
-  /// CPU time of the evaluations' second threads (their manoeuvres over two threads), not in the
-  /// stepping thread's CPU time.
-  double evaluation_worker_cpu_s = 0;
   /// e.g. "converged after 12 iterations: effort 18.86 -> 7.12 deg^2 s, feasible".
   std::string OneLine() const;
 };
